@@ -1,0 +1,45 @@
+# dembreak's reproducible DAG (DESIGN §1, §2). Usage:
+#   make -f Makefile.workflow            # install what is missing, build, run the demo scene
+#   make -f Makefile.workflow test       # install, build, run the test suite (what CI runs)
+#   make -f Makefile.workflow SCENE=paper-80mm
+# Every output is written atomically by its tool, so an interrupted run resumes where it stopped.
+
+SCENE   ?= demo
+BUILD   ?= build
+BIN     := $(BUILD)/bin
+RESULTS ?= results/$(SCENE)
+SCENE_FILE := data/scenes/$(SCENE).json
+LAUNCH  ?=
+JOBS    ?= 2
+CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release $(if $(CI),-DDEMBREAK_WERROR=ON,)
+
+.PHONY: all build deps test test-slow asan clean pipeline
+.DELETE_ON_ERROR:
+
+all: build
+	@$(MAKE) --no-print-directory -f Makefile.workflow pipeline SCENE=$(SCENE)
+
+deps:
+	@scripts/install-deps
+
+# The tools are part of the DAG: cmake only relinks what changed, so their mtimes drive reruns.
+build: deps
+	@test -f $(BUILD)/CMakeCache.txt || cmake -S . -B $(BUILD) $(CMAKE_FLAGS) >/dev/null
+	@cmake --build $(BUILD) -j$(JOBS) | grep -Ev '^\[|^-- |Built target|Consolidate compiler|^$$' || true
+	@test -x $(BIN)/pack || { echo "build failed" >&2; exit 1; }
+
+test: build
+	cd $(BUILD) && ctest -LE slow --output-on-failure -j$(JOBS)
+
+test-slow: build
+	cd $(BUILD) && ctest -L slow --output-on-failure
+
+asan: deps
+	cmake --preset asan >/dev/null
+	cmake --build build-asan -j$(JOBS) | grep -E 'warning|error' || true
+	ctest --preset asan -j$(JOBS) --output-on-failure
+
+include pipelines/pipeline.mk
+
+clean:
+	rm -rf $(RESULTS)

@@ -1,0 +1,79 @@
+#include "cli/tool.hpp"
+
+#include <cstdio>
+#include <iostream>
+
+#include "core/errors.hpp"
+#include "dembreak/version.hpp"
+
+namespace dembreak::cli {
+
+Tool::Tool(std::string name, std::string description) : name_(std::move(name)), app_(std::move(description), name_) {
+  app_.set_version_flag("--version", std::string("dembreak ") + version + " (" + git_commit() + ")");
+  app_.add_flag("--debug", debug_, "Re-throw errors instead of mapping them to exit codes (for a debugger)");
+  app_.footer(
+      "Units: SI (m, kg, s, Pa, m/s); angles in degrees.\n"
+      "Exit codes: 0 success; 1 the run failed (numerical instability, I/O error);\n"
+      "            2 bad usage or bad input (unreadable or invalid file, a field out of range).");
+  app_.get_formatter()->column_width(34);
+}
+
+void Tool::add_scene_options() {
+  app_.add_option("scene", scene_path_, "Scene file (JSON, see docs/scene.md)")->required()->type_name("SCENE");
+  app_.add_option("--set", overrides_,
+                  "Override a scene key, e.g. --set numerics.time_step_factor=0.1 (repeatable; validated like "
+                  "the file and recorded in the output's provenance)")
+      ->type_name("KEY=VALUE")
+      ->take_all()
+      ->allow_extra_args(false);
+}
+
+void Tool::add_output_option(std::string what) {
+  app_.add_option("-o,--output", output_, std::move(what))->required()->type_name("FILE");
+}
+
+Scene Tool::load_scene() const { return dembreak::load_scene(scene_path_, overrides_); }
+
+int Tool::run(int argc, char** argv, const std::function<void()>& body) {
+  for (int i = 0; i < argc; ++i) {
+    if (i) command_line_ += ' ';
+    command_line_ += argv[i];
+  }
+  try {
+    app_.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app_.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app_.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << name_ << ": error: " << e.what() << "\n" << "Usage: see '" << name_ << " --help'\n";
+    return 2;
+  }
+  if (debug_) {
+    body();
+    return 0;
+  }
+  try {
+    body();
+    return 0;
+  } catch (const InputError& e) {
+    std::cerr << name_ << ": error: " << e.what() << "\n";
+    return 2;
+  } catch (const RunError& e) {
+    std::cerr << name_ << ": error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << name_ << ": error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+void summary(const std::string& tool, const std::string& text) {
+  std::cout << tool << ": " << text << std::endl;
+}
+
+double seconds_since(const std::chrono::steady_clock::time_point& start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace dembreak::cli

@@ -1,0 +1,51 @@
+#pragma once
+// What every tool main shares (DESIGN §2, STYLE 5–6): CLI11 parsing with --help, --version and
+// --debug, the scene options (--set), and one top-level catch that prints
+// `<tool>: error: <message>` and maps InputError → 2, RunError and anything else → 1.
+#include <chrono>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "core/scene.hpp"
+
+namespace dembreak::cli {
+
+class Tool {
+ public:
+  Tool(std::string name, std::string description);
+
+  CLI::App& app() { return app_; }
+  const std::string& name() const { return name_; }
+
+  /// Adds the positional SCENE argument and `--set KEY=VALUE` (repeatable).
+  void add_scene_options();
+  /// Adds `-o,--output FILE` (required).
+  void add_output_option(std::string what);
+  /// Loads the scene named on the command line with its overrides (after parsing).
+  Scene load_scene() const;
+
+  const std::string& output() const { return output_; }
+  const std::string& command_line() const { return command_line_; }
+
+  /// Parses argv and runs `body`; returns the exit code. Exit codes are listed in --help.
+  int run(int argc, char** argv, const std::function<void()>& body);
+
+ private:
+  std::string name_;
+  CLI::App app_;
+  std::string scene_path_;
+  std::vector<std::string> overrides_;
+  std::string output_;
+  std::string command_line_;
+  bool debug_ = false;
+};
+
+/// Prints the one-line success summary on stdout (`pack: 25,936 spheres, …`).
+void summary(const std::string& tool, const std::string& text);
+/// Seconds since `start` (steady clock), for summaries.
+double seconds_since(const std::chrono::steady_clock::time_point& start);
+
+}  // namespace dembreak::cli

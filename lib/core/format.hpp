@@ -1,0 +1,10 @@
+#pragma once
+#include <cstdint>
+#include <string>
+
+namespace dembreak {
+/// 25936 -> "25,936" (summary lines).
+std::string thousands(std::int64_t n);
+/// Shortest round-trip text of a double ("6e+07", "0.63"), as used in error messages.
+std::string num(double x);
+}  // namespace dembreak

@@ -1,0 +1,3 @@
+dembreak_component(io
+  SOURCES hdf5.cpp atomic_file.cpp json_io.cpp provenance.cpp
+  DEPS dembreak::core hdf5::hdf5)

@@ -1,0 +1,38 @@
+include(GoogleTest)
+# Unit and verification tests: every tests/{unit,verification}/*.cpp is one GoogleTest binary,
+# labelled by its folder. Files named slow_*.cpp (paper-size runs) also carry the label "slow" and are
+# left out of the default suite (ctest -LE slow); run them with ctest -L slow.
+function(dembreak_gtest_folder folder)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  foreach(src ${sources})
+    get_filename_component(stem ${src} NAME_WE)
+    set(target ${folder}_${stem})
+    add_executable(${target} ${src})
+    target_link_libraries(${target} PRIVATE dembreak::dembreak GTest::gtest GTest::gtest_main GSL::gsl)
+    target_compile_definitions(${target} PRIVATE DEMBREAK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                 DEMBREAK_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+    set(labels ${folder})
+    if(stem MATCHES "^slow_")
+      list(APPEND labels slow)
+    endif()
+    gtest_discover_tests(${target} TEST_PREFIX "${folder}:" PROPERTIES LABELS "${labels}"
+                         DISCOVERY_TIMEOUT 60)
+  endforeach()
+endfunction()
+dembreak_gtest_folder(unit)
+dembreak_gtest_folder(verification)
+
+# CLI tests from the outside (tests/tools/*.sh): input, expected output, stderr and exit status.
+file(GLOB tool_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/*.sh)
+foreach(script ${tool_tests})
+  get_filename_component(stem ${script} NAME_WE)
+  add_test(NAME tools:${stem} COMMAND bash ${script} ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+  set_tests_properties(tools:${stem} PROPERTIES LABELS tools)
+endforeach()
+
+file(GLOB e2e_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/*.sh)
+foreach(script ${e2e_tests})
+  get_filename_component(stem ${script} NAME_WE)
+  add_test(NAME e2e:${stem} COMMAND bash ${script} ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+  set_tests_properties(e2e:${stem} PROPERTIES LABELS e2e TIMEOUT 1200)
+endforeach()

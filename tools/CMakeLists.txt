@@ -1,0 +1,11 @@
+# Every tools/<name>/main.cpp is a thin main built into <build>/bin/<name>.
+file(GLOB tool_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${tool_dirs})
+  if(EXISTS ${dir}/main.cpp)
+    get_filename_component(tool ${dir} NAME)
+    add_executable(${tool} ${dir}/main.cpp)
+    target_link_libraries(${tool} PRIVATE dembreak::dembreak)
+    list(APPEND DEMBREAK_TOOLS ${tool})
+  endif()
+endforeach()
+set(DEMBREAK_TOOLS ${DEMBREAK_TOOLS} PARENT_SCOPE)

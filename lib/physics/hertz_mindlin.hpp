@@ -1,0 +1,64 @@
+#pragma once
+// Hertz–Mindlin (no slip) contact with EDEM's viscous damping, Coulomb friction and EDEM's
+// constant directional rolling friction (DESIGN §4; seed paper §2.2; Antypov & Elliott 2011 for
+// the restitution the damping gives). Pure functions of the pair's state and constants; the
+// engine in lib/sim applies them to particle pairs and the plate.
+#include "core/vec.hpp"
+
+namespace dembreak::hm {
+
+/// β = ln e / √(ln² e + π²); e = 0 gives the limit −1, e = 1 gives 0.
+double damping_ratio(double restitution);
+
+/// 1/E* = (1−ν₁²)/E₁ + (1−ν₂²)/E₂.
+double effective_modulus(double E1, double nu1, double E2, double nu2);
+/// 1/G* = 2(2−ν₁)(1+ν₁)/E₁ + 2(2−ν₂)(1+ν₂)/E₂.
+double effective_shear_modulus(double E1, double nu1, double E2, double nu2);
+
+/// The constants of one contact pair (plate: R₂, m₂ → ∞, so R* = r, m* = m).
+struct Pair {
+  double E_star = 0, G_star = 0, R_star = 0, m_star = 0;
+  double beta = 0;             // damping ratio from e
+  double static_friction = 0;  // μ_s
+  double rolling_friction = 0; // μ_r
+  bool clip_normal_force = false;
+};
+
+struct Normal {
+  double elastic = 0;    // 4/3 E* √R* δ^{3/2}
+  double stiffness = 0;  // S_n = 2 E* √(R* δ)
+  double damping = 0;    // −c_n v_n (opposes the relative normal velocity)
+  double total = 0;      // elastic + damping (clipped at 0 only when the scene asks)
+};
+
+/// Normal force on the second body along n̂ (n̂ from the first to the second) for overlap δ > 0
+/// and relative normal velocity v_n = (v₂ − v₁)·n̂ (negative while approaching).
+Normal normal_force(const Pair& p, double overlap, double normal_velocity);
+
+/// Elastic energy of the normal spring, 8/15 E* √R* δ^{5/2}.
+double normal_energy(const Pair& p, double overlap);
+
+/// Tangential stiffness S_t = 8 G* √(R* δ).
+double tangential_stiffness(const Pair& p, double overlap);
+
+/// Damping coefficient −2 √(5/6) β √(S m*) for a spring of stiffness S.
+double damping_coefficient(const Pair& p, double stiffness);
+
+struct Tangential {
+  Vec3 force = Vec3::Zero();  // total tangential force on the second body (spring + damping)
+  Vec3 damping = Vec3::Zero();
+  bool sliding = false;
+  double slip_loss = 0;  // elastic energy removed from the spring by the Coulomb reset (J)
+};
+
+/// Tangential force from the spring displacement ξ_t (updated in place when the Coulomb limit
+/// μ_s max(F_n, 0) is hit: the total is scaled to the limit and ξ_t reset so that spring plus
+/// damping equals it) and the slip velocity v_s used for damping.
+Tangential tangential_force(const Pair& p, double stiffness, Vec3& xi, const Vec3& slip_velocity, double normal_total);
+
+/// EDEM rolling friction on one body: −μ_r max(F_n, 0) ℓ ω̂, zero for ω = 0, its magnitude
+/// capped at I |ω| / Δt so that it cannot reverse ω within one step.
+Vec3 rolling_torque(double rolling_friction, double normal_total, double lever, const Vec3& omega, double inertia,
+                    double dt);
+
+}  // namespace dembreak::hm

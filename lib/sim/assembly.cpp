@@ -1,0 +1,106 @@
+#include "sim/assembly.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "core/errors.hpp"
+#include "core/format.hpp"
+#include "io/hdf5.hpp"
+#include "sim/neighbors.hpp"
+
+namespace dembreak {
+namespace {
+
+void require_finite(const std::string& file, const std::string& dataset, const Vec3Array& v) {
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (!v[i].allFinite())
+      throw InputError(file + ": dataset " + dataset + ": row " + std::to_string(i) + " is not finite, got (" +
+                       num(v[i][0]) + ", " + num(v[i][1]) + ", " + num(v[i][2]) + ")");
+}
+
+}  // namespace
+
+Assembly read_assembly(const std::string& path, const Scene& scene, double max_overlap_fraction) {
+  const H5Reader in(path);
+  Assembly a;
+  a.position = in.read_vec3("/particles/position");
+  const auto n = static_cast<std::int64_t>(a.position.size());
+  if (n == 0) throw InputError(path + ": dataset /particles/position: holds no particles");
+  require_finite(path, "/particles/position", a.position);
+  a.radius = in.read_f64("/particles/radius", n);
+  for (std::size_t i = 0; i < a.radius.size(); ++i)
+    if (!(a.radius[i] > 0) || !std::isfinite(a.radius[i]))
+      throw InputError(path + ": dataset /particles/radius: entry " + std::to_string(i) + " must be > 0, got " +
+                       num(a.radius[i]));
+
+  a.velocity.assign(a.size(), Vec3::Zero());
+  a.angular_velocity.assign(a.size(), Vec3::Zero());
+  if (in.has("/particles/velocity")) {
+    a.velocity = in.read_vec3("/particles/velocity", n);
+    require_finite(path, "/particles/velocity", a.velocity);
+    a.has_velocities = true;
+  }
+  if (in.has("/particles/angular_velocity")) {
+    a.angular_velocity = in.read_vec3("/particles/angular_velocity", n);
+    require_finite(path, "/particles/angular_velocity", a.angular_velocity);
+    a.has_velocities = true;
+  }
+
+  if (in.has("/bonds/particles")) {
+    a.bond_pairs = in.read_int("/bonds/particles", -1, 2);
+    const std::size_t m = a.bond_pairs.size() / 2;
+    std::set<std::pair<std::int64_t, std::int64_t>> seen;
+    for (std::size_t b = 0; b < m; ++b) {
+      std::int64_t i = a.bond_pairs[2 * b], j = a.bond_pairs[2 * b + 1];
+      const std::string where = path + ": dataset /bonds/particles: bond " + std::to_string(b);
+      if (i < 0 || i >= n || j < 0 || j >= n)
+        throw InputError(where + " refers to particle " + std::to_string(i < 0 || i >= n ? i : j) + ", but there are " +
+                         std::to_string(n) + " particles");
+      if (i == j) throw InputError(where + " joins particle " + std::to_string(i) + " to itself");
+      if (!seen.insert({std::min(i, j), std::max(i, j)}).second)
+        throw InputError(where + " repeats the pair (" + std::to_string(i) + ", " + std::to_string(j) + ")");
+    }
+    const auto mm = static_cast<std::int64_t>(m);
+    if (in.has("/bonds/radius")) {
+      a.bond_radius = in.read_f64("/bonds/radius", mm);
+    } else {
+      for (std::size_t b = 0; b < m; ++b)
+        a.bond_radius.push_back(scene.bond.radius_multiplier *
+                                std::min(a.radius[static_cast<std::size_t>(a.bond_pairs[2 * b])],
+                                         a.radius[static_cast<std::size_t>(a.bond_pairs[2 * b + 1])]));
+    }
+    if (in.has("/bonds/length")) {
+      a.bond_length = in.read_f64("/bonds/length", mm);
+    } else {
+      for (std::size_t b = 0; b < m; ++b)
+        a.bond_length.push_back((a.position[static_cast<std::size_t>(a.bond_pairs[2 * b + 1])] -
+                                 a.position[static_cast<std::size_t>(a.bond_pairs[2 * b])])
+                                    .norm());
+    }
+    for (std::size_t b = 0; b < m; ++b) {
+      if (!(a.bond_radius[b] > 0) || !std::isfinite(a.bond_radius[b]))
+        throw InputError(path + ": dataset /bonds/radius: entry " + std::to_string(b) + " must be > 0, got " +
+                         num(a.bond_radius[b]));
+      if (!(a.bond_length[b] > 0) || !std::isfinite(a.bond_length[b]))
+        throw InputError(path + ": dataset /bonds/length: entry " + std::to_string(b) + " must be > 0, got " +
+                         num(a.bond_length[b]));
+    }
+  }
+
+  // Overlaps: bonded and unbonded pairs alike (DESIGN §4: pack keeps them below 1 % of r_min).
+  const double r_min = *std::min_element(a.radius.begin(), a.radius.end());
+  const double r_max = *std::max_element(a.radius.begin(), a.radius.end());
+  CellList cells;
+  cells.build(a.position, 2 * r_max);
+  cells.for_each_candidate(a.position, [&](std::uint32_t i, std::uint32_t j) {
+    const double overlap = a.radius[i] + a.radius[j] - (a.position[j] - a.position[i]).norm();
+    if (overlap > max_overlap_fraction * r_min)
+      throw InputError(path + ": dataset /particles/position: spheres " + std::to_string(i) + " and " +
+                       std::to_string(j) + " overlap by " + num(overlap) + " m = " + num(overlap / r_min) +
+                       " r_min (at most " + num(max_overlap_fraction) + " r_min allowed)");
+  });
+  return a;
+}
+
+}  // namespace dembreak

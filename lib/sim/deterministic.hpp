@@ -1,0 +1,27 @@
+#pragma once
+// Reductions whose result does not depend on the thread count: fixed chunks summed in parallel,
+// then the chunk sums added in chunk order (DESIGN §5: a fixed summation order).
+#include <cstddef>
+#include <vector>
+
+namespace dembreak {
+
+inline constexpr std::size_t reduction_chunk = 2048;
+
+template <class T, class F>
+T deterministic_sum(std::size_t n, F&& term, T zero = T{}) {
+  const std::size_t chunks = (n + reduction_chunk - 1) / reduction_chunk;
+  std::vector<T> partial(chunks, zero);
+#pragma omp parallel for schedule(static)
+  for (std::size_t c = 0; c < chunks; ++c) {
+    T s = zero;
+    const std::size_t end = std::min(n, (c + 1) * reduction_chunk);
+    for (std::size_t i = c * reduction_chunk; i < end; ++i) s += term(i);
+    partial[c] = s;
+  }
+  T total = zero;
+  for (const T& s : partial) total += s;
+  return total;
+}
+
+}  // namespace dembreak

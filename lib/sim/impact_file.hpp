@@ -1,0 +1,32 @@
+#pragma once
+// impact.h5, the output of `simulate` (DESIGN §2; docs/file-formats.md), and its ParaView
+// snapshots (VTU per state + a PVD collection).
+#include <string>
+#include <vector>
+
+#include "io/provenance.hpp"
+#include "sim/engine.hpp"
+
+namespace dembreak {
+
+/// Writes the final state, bond state, energy and history series, /initial/position and the
+/// provenance with time_step, velocity, angle_deg, end_time and steps (atomic).
+void write_impact(const std::string& path, const Engine& engine, const ImpactSetup& setup, const Provenance& provenance);
+
+/// Writes the snapshots of a run as `<stem>_snapshots/state_<k>.vtu` and `<stem>.pvd` beside
+/// `impact_path`: particles with radius, velocity, angular velocity and damage ratio; bonds as
+/// lines with intact flag, failure mode and stress/strength ratio (max of Eqs 9–13).
+class SnapshotWriter {
+ public:
+  explicit SnapshotWriter(const std::string& impact_path);
+  void operator()(const SnapshotView& s);
+  /// Writes the PVD collection (call after the run succeeded).
+  void finish();
+  std::size_t count() const { return steps_.size(); }
+
+ private:
+  std::string dir_, pvd_, dir_name_;
+  std::vector<std::pair<double, std::string>> steps_;
+};
+
+}  // namespace dembreak

@@ -1,10 +1,26 @@
-# Every tools/<name>/main.cpp is a thin main built into <build>/bin/<name>.
+# Every tools/<name>/main.cpp is a thin main built into <build>/bin/<name>, linked with the library
+# components it uses (the rest of the library is not a dependency of that tool).
+set(components_pack pack)
+set(components_bond bond)
+set(components_simulate sim)
+set(components_label-fragments analysis)
+set(components_fit-ellipsoid analysis)
+set(components_size-distribution analysis)
+set(components_fit-master-curve fit)
+
 file(GLOB tool_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${tool_dirs})
   if(EXISTS ${dir}/main.cpp)
     get_filename_component(tool ${dir} NAME)
     add_executable(${tool} ${dir}/main.cpp)
-    target_link_libraries(${tool} PRIVATE dembreak::dembreak)
+    if(DEFINED components_${tool})
+      foreach(c ${components_${tool}})
+        target_link_libraries(${tool} PRIVATE dembreak::${c})
+      endforeach()
+      target_link_libraries(${tool} PRIVATE dembreak::cli)
+    else()
+      target_link_libraries(${tool} PRIVATE dembreak::dembreak)
+    endif()
     list(APPEND DEMBREAK_TOOLS ${tool})
   endif()
 endforeach()

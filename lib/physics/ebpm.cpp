@@ -110,4 +110,25 @@ Vec3 carry(const Vec3& y, const Vec3& a, const Vec3& b, double spin) {
   return r.normalized();
 }
 
+void advance(const Stiffness& k, Frame& frame, Dof12& F, const Vec3& axis_new, const Vec3& dd_a, const Vec3& dd_b,
+             const Vec3& dtheta_a, const Vec3& dtheta_b) {
+  const Vec3 axis_mid = (frame.x + axis_new).normalized();
+  const double spin = 0.5 * (dtheta_a + dtheta_b).dot(axis_mid);
+  const Vec3 y_mid = carry(frame.y, frame.x, axis_mid, 0.5 * spin);
+  const Vec3 z_mid = axis_mid.cross(y_mid);
+  const Dof12 du = {dd_a.dot(axis_mid),     dd_a.dot(y_mid),     dd_a.dot(z_mid),     dtheta_a.dot(axis_mid),
+                    dtheta_a.dot(y_mid),    dtheta_a.dot(z_mid), dd_b.dot(axis_mid),  dd_b.dot(y_mid),
+                    dd_b.dot(z_mid),        dtheta_b.dot(axis_mid), dtheta_b.dot(y_mid), dtheta_b.dot(z_mid)};
+  const Dof12 dF = load_increment(k, du);  // Eq. 6
+  for (std::size_t i = 0; i < 12; ++i) F[i] += dF[i];
+  frame.y = carry(y_mid, axis_mid, axis_new, 0.5 * spin);
+  frame.x = axis_new;
+}
+
+EndLoads end_loads(const Frame& frame, const Dof12& F) {
+  const Vec3 z = frame.z();
+  auto global = [&](int o) { return Vec3(F[o] * frame.x + F[o + 1] * frame.y + F[o + 2] * z); };
+  return {-global(A_F), -global(A_M), -global(B_F), -global(B_M)};
+}
+
 }  // namespace dembreak::ebpm

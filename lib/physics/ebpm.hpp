@@ -73,4 +73,18 @@ Frame initial_frame(const Vec3& axis);
 /// `spin` radians about b, and re-orthonormalises (DESIGN §4).
 Vec3 carry(const Vec3& y, const Vec3& a, const Vec3& b, double spin);
 
+/// One incremental step of a bond (Eqs 4–8, DESIGN §4): the end displacements Δd and rotations
+/// Δθ of A and B over the step are projected on the mid-step frame (x̂_mid = normalise(x̂_old +
+/// x̂_new), ŷ carried to it with half the mean spin ½(Δθ_A + Δθ_B)·x̂_mid), F += K Δu, and the
+/// frame is carried on to the new axis with the other half of the spin. F stays in local
+/// components: the frame update is what rotates the shear forces and moments with the bond.
+void advance(const Stiffness& k, Frame& frame, Dof12& F, const Vec3& axis_new, const Vec3& dd_a, const Vec3& dd_b,
+             const Vec3& dtheta_a, const Vec3& dtheta_b);
+
+/// The loads the bond applies, in global components: −F_α, −M_α on A and −F_β, −M_β on B.
+struct EndLoads {
+  Vec3 force_a, moment_a, force_b, moment_b;
+};
+EndLoads end_loads(const Frame& frame, const Dof12& F);
+
 }  // namespace dembreak::ebpm

@@ -9,10 +9,10 @@ namespace dembreak {
 inline constexpr std::size_t reduction_chunk = 2048;
 
 template <class T, class F>
-T deterministic_sum(std::size_t n, F&& term, T zero = T{}) {
+T deterministic_sum(std::size_t n, int threads, F&& term, T zero = T{}) {
   const std::size_t chunks = (n + reduction_chunk - 1) / reduction_chunk;
   std::vector<T> partial(chunks, zero);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) num_threads(threads) if (chunks > 1)
   for (std::size_t c = 0; c < chunks; ++c) {
     T s = zero;
     const std::size_t end = std::min(n, (c + 1) * reduction_chunk);

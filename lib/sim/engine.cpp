@@ -68,6 +68,7 @@ Engine::Engine(const Scene& scene, const Assembly& assembly, const ImpactSetup& 
   update_neighbor_lists(true);
   compute_forces(0.0, false);  // F(0): no increments, only what the initial state holds
   sample(false);
+  next_sample_ = scene.numerics.energy_interval;
 }
 
 void Engine::setup_particles(const Assembly& a, const ImpactSetup& s) {
@@ -201,7 +202,7 @@ void Engine::update_neighbor_lists(bool force) {
   if (!force) {
     // Pair distances are translation invariant: measure each sphere's displacement against the
     // body's mean displacement, so that the list is not rebuilt just because the body flies.
-    const Vec3 mean = deterministic_sum<Vec3>(n, [&](std::size_t i) -> Vec3 { return x_[i]; }, Vec3::Zero()) /
+    const Vec3 mean = deterministic_sum<Vec3>(n, setup_.threads, [&](std::size_t i) -> Vec3 { return x_[i]; }, Vec3::Zero()) /
                       static_cast<double>(n);
     const Vec3 drift = mean - mean_ref_;
     double max_dev2 = 0, max_drop = 0;
@@ -217,7 +218,7 @@ void Engine::update_neighbor_lists(bool force) {
   if (rebuild_pairs_now) {
     rebuild_pairs();
     x_ref_ = x_;
-    mean_ref_ = deterministic_sum<Vec3>(n, [&](std::size_t i) -> Vec3 { return x_[i]; }, Vec3::Zero()) /
+    mean_ref_ = deterministic_sum<Vec3>(n, setup_.threads, [&](std::size_t i) -> Vec3 { return x_[i]; }, Vec3::Zero()) /
                 static_cast<double>(n);
     ++rebuilds_;
   }
@@ -320,24 +321,12 @@ void Engine::bond_kernel() {
   for (std::ptrdiff_t b = 0; b < m; ++b) {
     if (!intact_[b]) continue;
     const std::uint32_t i = ba_[b], j = bb_[b];
-    const Vec3 axis_new = (x_[j] - x_[i]).normalized();
-    const Vec3& axis_old = frame_x_[b];
-    const Vec3 axis_mid = (axis_old + axis_new).normalized();
-    // Mean spin about the axis over the step (DESIGN §4), half of it to the mid-step frame.
-    const double spin = 0.5 * (w_[i] + w_[j]).dot(axis_mid) * dt;
-    const Vec3 y_mid = ebpm::carry(frame_y_[b], axis_old, axis_mid, 0.5 * spin);
-    const Vec3 z_mid = axis_mid.cross(y_mid);
-    // Increments of Eqs 4–5 projected on the mid-step frame.
-    const Vec3 dda = dt * v_[i], ddb = dt * v_[j], dta = dt * w_[i], dtb = dt * w_[j];
-    const Dof12 du = {dda.dot(axis_mid), dda.dot(y_mid), dda.dot(z_mid), dta.dot(axis_mid), dta.dot(y_mid),
-                      dta.dot(z_mid),    ddb.dot(axis_mid), ddb.dot(y_mid), ddb.dot(z_mid), dtb.dot(axis_mid),
-                      dtb.dot(y_mid),    dtb.dot(z_mid)};
-    const Dof12 dF = ebpm::load_increment(stiffness_[b], du);  // Eq. 6
+    ebpm::Frame frame{frame_x_[b], frame_y_[b]};
     Dof12& F = load_[b];
-    for (int k = 0; k < 12; ++k) F[k] += dF[k];
-    const Vec3 y_new = ebpm::carry(y_mid, axis_mid, axis_new, 0.5 * spin);
-    frame_x_[b] = axis_new;
-    frame_y_[b] = y_new;
+    ebpm::advance(stiffness_[b], frame, F, (x_[j] - x_[i]).normalized(), dt * v_[i], dt * v_[j], dt * w_[i],
+                  dt * w_[j]);
+    frame_x_[b] = frame.x;
+    frame_y_[b] = frame.y;
     // Failure (Eqs 9–13), evaluated on F(t + Δt).
     double ratio = 0;
     const FailureMode mode = ebpm::failure(ebpm::stresses(stiffness_[b], F), strength_[b], &ratio);
@@ -352,13 +341,11 @@ void Engine::bond_kernel() {
       mb_[b].setZero();
       continue;
     }
-    const Vec3 z_new = axis_new.cross(y_new);
-    auto global = [&](int o) { return F[o] * axis_new + F[o + 1] * y_new + F[o + 2] * z_new; };
-    // The bond acts on A with −F_α, −M_α and on B with −F_β, −M_β.
-    fa_[b] = -global(ebpm::A_F);
-    ma_[b] = -global(ebpm::A_M);
-    fb_[b] = -global(ebpm::B_F);
-    mb_[b] = -global(ebpm::B_M);
+    const ebpm::EndLoads loads = ebpm::end_loads(frame, F);
+    fa_[b] = loads.force_a;
+    ma_[b] = loads.moment_a;
+    fb_[b] = loads.force_b;
+    mb_[b] = loads.moment_b;
   }
 }
 
@@ -599,17 +586,17 @@ void Engine::sample(bool check) {
   const std::size_t n = x_.size();
   EnergySample e;
   e.time = time_;
-  e.kinetic = deterministic_sum<double>(n, [&](std::size_t i) {
+  e.kinetic = deterministic_sum<double>(n, setup_.threads, [&](std::size_t i) {
     return 0.5 * m_[i] * v_[i].squaredNorm() + 0.5 * inertia_[i] * w_[i].squaredNorm();
   });
-  e.bond = deterministic_sum<double>(ba_.size(), [&](std::size_t b) {
+  e.bond = deterministic_sum<double>(ba_.size(), setup_.threads, [&](std::size_t b) {
     return intact_[b] ? ebpm::strain_energy(stiffness_[b], load_[b]) : 0.0;
   });
-  e.contact = deterministic_sum<double>(energy_c_.size(), [&](std::size_t k) { return energy_c_[k]; }) +
-              deterministic_sum<double>(n, [&](std::size_t i) { return plate_energy_[i]; });
-  e.dissipated = dissipated_bank_ + deterministic_sum<double>(n, [&](std::size_t i) { return dissipated_[i]; });
+  e.contact = deterministic_sum<double>(energy_c_.size(), setup_.threads, [&](std::size_t k) { return energy_c_[k]; }) +
+              deterministic_sum<double>(n, setup_.threads, [&](std::size_t i) { return plate_energy_[i]; });
+  e.dissipated = dissipated_bank_ + deterministic_sum<double>(n, setup_.threads, [&](std::size_t i) { return dissipated_[i]; });
   if (terms_.gravity)
-    e.work = deterministic_sum<double>(n, [&](std::size_t i) { return m_[i] * gravity_.dot(x_[i] - x0_[i]); });
+    e.work = deterministic_sum<double>(n, setup_.threads, [&](std::size_t i) { return m_[i] * gravity_.dot(x_[i] - x0_[i]); });
   e.total = e.kinetic + e.bond + e.contact + e.dissipated - e.work;
   energy_.push_back(e);
 
@@ -619,7 +606,7 @@ void Engine::sample(bool check) {
   hs.broken_compression = broken_[2];
   hs.broken_shear = broken_[3];
   hs.contacts = static_cast<std::int64_t>(std::count_if(energy_c_.begin(), energy_c_.end(), [](double u) { return u > 0; }));
-  hs.plate_force = deterministic_sum<double>(n, [&](std::size_t i) { return plate_force_[i]; });
+  hs.plate_force = deterministic_sum<double>(n, setup_.threads, [&](std::size_t i) { return plate_force_[i]; });
   history_.push_back(hs);
 
   if (energy_.size() == 1) {
@@ -639,42 +626,32 @@ void Engine::sample(bool check) {
   }
 }
 
+void Engine::step() {
+  kick_drift();
+  update_neighbor_lists(false);
+  compute_forces(dt_, true);
+  ++step_;
+  time_ = static_cast<double>(step_) * dt_;
+  check_finite();
+  const double eps = 1e-9 * dt_;
+  if (time_ >= next_sample_ - eps || step_ == steps_planned_) {
+    sample(true);
+    while (next_sample_ <= time_ + eps) next_sample_ += scene_.numerics.energy_interval;
+  }
+}
+
 void Engine::run(const ProgressFn& progress, const std::function<void(const SnapshotView&)>& snapshot) {
-  const double interval = scene_.numerics.energy_interval;
-  double next_sample = interval;
   const int snaps = setup_.snapshots;
   int next_snap = 0;
-  auto snapshot_time = [&](int k) {
-    return snaps <= 1 ? setup_.end_time : setup_.end_time * k / (snaps - 1);
-  };
+  auto snapshot_time = [&](int k) { return snaps <= 1 ? setup_.end_time : setup_.end_time * k / (snaps - 1); };
   auto emit = [&] {
-    if (snapshot)
-      snapshot(SnapshotView{time_, step_, x_, v_, w_, r_, bond_pairs_, intact_, mode_, ratio_});
+    if (snapshot) snapshot(SnapshotView{time_, step_, x_, v_, w_, r_, bond_pairs_, intact_, mode_, ratio_});
+    ++next_snap;
   };
-  if (snaps > 1 && next_snap == 0) {
-    emit();
-    next_snap = 1;
-  }
-  const double eps = 1e-9 * dt_;
+  if (snaps > 1) emit();  // the state at t = 0
   while (step_ < steps_planned_) {
-    kick_drift();
-    update_neighbor_lists(false);
-    compute_forces(dt_, true);
-    ++step_;
-    time_ = static_cast<double>(step_) * dt_;
-    check_finite();
-    if (time_ >= next_sample - eps || step_ == steps_planned_) {
-      sample(true);
-      while (next_sample <= time_ + eps) next_sample += interval;
-    }
-    while (snaps > 0 && next_snap < snaps && time_ >= snapshot_time(next_snap) - 0.5 * dt_) {
-      emit();
-      ++next_snap;
-    }
-    if (snaps > 0 && next_snap < snaps && step_ == steps_planned_) {
-      emit();
-      next_snap = snaps;
-    }
+    step();
+    while (next_snap < snaps && (time_ >= snapshot_time(next_snap) - 0.5 * dt_ || step_ == steps_planned_)) emit();
     if (progress && step_ % 500 == 0) {
       const std::int64_t total_broken = broken_[1] + broken_[2] + broken_[3];
       progress(static_cast<double>(step_) / static_cast<double>(steps_planned_),

@@ -77,6 +77,9 @@ class Engine {
 
   /// Runs to the end time. Throws RunError on instability (non-finite state or energy drift).
   void run(const ProgressFn& progress = {}, const std::function<void(const SnapshotView&)>& snapshot = {});
+  /// One step t → t + Δt (samples energy and history when a sample is due). For tests and
+  /// drivers that inspect the state between steps.
+  void step();
 
   double time_step() const { return dt_; }
   const TimeStepBounds& time_step_bounds() const { return bounds_; }
@@ -105,6 +108,12 @@ class Engine {
   /// |E_total − E_total(0)| / max(E_kin(0) + |work|, 1e-30 J), largest over the samples.
   double max_energy_error() const { return max_energy_error_; }
   std::int64_t neighbor_rebuilds() const { return rebuilds_; }
+  /// The bond's end loads F = K u in local components (Eq. 6), for tests.
+  const ebpm::Dof12& bond_load(std::size_t b) const { return load_[b]; }
+  const ebpm::Stiffness& bond_stiffness(std::size_t b) const { return stiffness_[b]; }
+  /// Total force and torque on each particle at the current time.
+  const Vec3Array& force() const { return f_; }
+  const Vec3Array& torque() const { return t_; }
 
  private:
   void setup_particles(const Assembly& a, const ImpactSetup& s);
@@ -182,7 +191,7 @@ class Engine {
 
   std::vector<EnergySample> energy_;
   std::vector<HistorySample> history_;
-  double energy_reference_ = 0, max_energy_error_ = 0;
+  double energy_reference_ = 0, max_energy_error_ = 0, next_sample_ = 0;
 };
 
 }  // namespace dembreak

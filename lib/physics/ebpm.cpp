@@ -110,8 +110,8 @@ Vec3 carry(const Vec3& y, const Vec3& a, const Vec3& b, double spin) {
   return r.normalized();
 }
 
-void advance(const Stiffness& k, Frame& frame, Dof12& F, const Vec3& axis_new, const Vec3& dd_a, const Vec3& dd_b,
-             const Vec3& dtheta_a, const Vec3& dtheta_b) {
+Dof12 advance(const Stiffness& k, Frame& frame, Dof12& F, const Vec3& axis_new, const Vec3& dd_a, const Vec3& dd_b,
+              const Vec3& dtheta_a, const Vec3& dtheta_b) {
   const Vec3 axis_mid = (frame.x + axis_new).normalized();
   const double spin = 0.5 * (dtheta_a + dtheta_b).dot(axis_mid);
   const Vec3 y_mid = carry(frame.y, frame.x, axis_mid, 0.5 * spin);
@@ -123,6 +123,7 @@ void advance(const Stiffness& k, Frame& frame, Dof12& F, const Vec3& axis_new, c
   for (std::size_t i = 0; i < 12; ++i) F[i] += dF[i];
   frame.y = carry(y_mid, axis_mid, axis_new, 0.5 * spin);
   frame.x = axis_new;
+  return du;
 }
 
 EndLoads end_loads(const Frame& frame, const Dof12& F) {

@@ -78,8 +78,9 @@ Vec3 carry(const Vec3& y, const Vec3& a, const Vec3& b, double spin);
 /// x̂_new), ŷ carried to it with half the mean spin ½(Δθ_A + Δθ_B)·x̂_mid), F += K Δu, and the
 /// frame is carried on to the new axis with the other half of the spin. F stays in local
 /// components: the frame update is what rotates the shear forces and moments with the bond.
-void advance(const Stiffness& k, Frame& frame, Dof12& F, const Vec3& axis_new, const Vec3& dd_a, const Vec3& dd_b,
-             const Vec3& dtheta_a, const Vec3& dtheta_b);
+/// Returns the local increment Δu.
+Dof12 advance(const Stiffness& k, Frame& frame, Dof12& F, const Vec3& axis_new, const Vec3& dd_a, const Vec3& dd_b,
+              const Vec3& dtheta_a, const Vec3& dtheta_b);
 
 /// The loads the bond applies, in global components: −F_α, −M_α on A and −F_β, −M_β on B.
 struct EndLoads {

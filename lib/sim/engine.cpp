@@ -130,6 +130,7 @@ void Engine::setup_bonds(const Assembly& a) {
   mode_.assign(m, 0);
   broke_now_.assign(m, 0);
   break_time_.assign(m, std::numeric_limits<double>::quiet_NaN());
+  break_energy_.assign(m, 0.0);
   ratio_.assign(m, 0.0);
   Rng rng(scene_.assembly.seed);
   // Strengths: normal with coefficient of variation cov, truncated at > 0, drawn in bond order.
@@ -323,8 +324,8 @@ void Engine::bond_kernel() {
     const std::uint32_t i = ba_[b], j = bb_[b];
     ebpm::Frame frame{frame_x_[b], frame_y_[b]};
     Dof12& F = load_[b];
-    ebpm::advance(stiffness_[b], frame, F, (x_[j] - x_[i]).normalized(), dt * v_[i], dt * v_[j], dt * w_[i],
-                  dt * w_[j]);
+    const Dof12 du = ebpm::advance(stiffness_[b], frame, F, (x_[j] - x_[i]).normalized(), dt * v_[i], dt * v_[j],
+                                   dt * w_[i], dt * w_[j]);
     frame_x_[b] = frame.x;
     frame_y_[b] = frame.y;
     // Failure (Eqs 9–13), evaluated on F(t + Δt).
@@ -335,6 +336,13 @@ void Engine::bond_kernel() {
       broke_now_[b] = 1;
       mode_[b] = static_cast<std::int8_t>(mode);
       break_time_[b] = t_new;
+      // The energy the bond held when its load was last applied (mid-step: velocity Verlet
+      // applies F(t) for the first half-kick and, the bond being broken, no F(t+Δt) for the
+      // second): U(t) + ½ F(t)·Δu = U(t+Δt) − ½ F(t+Δt)·Δu. Booking U(t+Δt) instead leaves a
+      // first-order energy error at every break.
+      double half_work = 0;
+      for (std::size_t q = 0; q < 12; ++q) half_work += F[q] * du[q];
+      break_energy_[b] = ebpm::strain_energy(stiffness_[b], F) - 0.5 * half_work;
       fa_[b].setZero();
       ma_[b].setZero();
       fb_[b].setZero();
@@ -368,7 +376,7 @@ void Engine::process_breaks() {
       p.R_star = r_[i] * r_[j] / (r_[i] + r_[j]);
       contact_energy = hm::normal_energy(p, overlap);
     }
-    dissipated_bank_ += ebpm::strain_energy(stiffness_[b], load_[b]) - contact_energy;
+    dissipated_bank_ += break_energy_[b] - contact_energy;
     load_[b] = Dof12{};
     ci_.push_back(std::min(i, j));
     cj_.push_back(std::max(i, j));

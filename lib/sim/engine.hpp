@@ -163,7 +163,7 @@ class Engine {
   std::vector<std::uint8_t> intact_;
   std::vector<std::int8_t> mode_;
   std::vector<std::uint8_t> broke_now_;
-  std::vector<double> break_time_, ratio_;
+  std::vector<double> break_time_, ratio_, break_energy_;
   std::vector<std::uint32_t> bond_adj_start_, bond_adj_;  // per particle: bond index × 2 + side
   std::int64_t broken_[4] = {0, 0, 0, 0};
   double dissipated_bank_ = 0;  // energy of broken bonds minus their contacts' initial energy

@@ -48,10 +48,8 @@ Tangential tangential_force(const Pair& p, double stiffness, Vec3& xi, const Vec
   const double limit = p.static_friction * std::max(normal_total, 0.0);
   const double magnitude = t.force.norm();
   if (magnitude > limit) {
-    const double before = 0.5 * stiffness * xi.squaredNorm();
     t.force *= magnitude > 0 ? limit / magnitude : 0.0;
     xi = -(t.force - t.damping) / stiffness;  // spring + damping = the Coulomb limit
-    t.slip_loss = before - 0.5 * stiffness * xi.squaredNorm();
     t.sliding = true;
   }
   return t;

@@ -48,7 +48,6 @@ struct Tangential {
   Vec3 force = Vec3::Zero();  // total tangential force on the second body (spring + damping)
   Vec3 damping = Vec3::Zero();
   bool sliding = false;
-  double slip_loss = 0;  // elastic energy removed from the spring by the Coulomb reset (J)
 };
 
 /// Tangential force from the spring displacement ξ_t (updated in place when the Coulomb limit

@@ -32,6 +32,16 @@ std::string PhysicsTerms::explain() const {
 }
 
 namespace {
+/// Energy the tangential spring loses over a step: the trapezoidal work of the spring force on
+/// the bodies, ½(S_old ξ_old + S_new ξ_new)·Δs (what velocity Verlet does with it), minus the
+/// change of ½ S_t |ξ_t|². It is the Coulomb slip loss plus the change of ½ S_t ξ_t² caused by δ
+/// changing at fixed ξ_t (DESIGN §4), booked so that the balance is second order in Δt (booking
+/// them separately, ½ S (|ξ_before|² − |ξ_after|²) and −½ ΔS |ξ_old|², leaves O(Δt) errors).
+double spring_loss(double s_old, const Vec3& xi_old, double s_new, const Vec3& xi_new, const Vec3& ds) {
+  return 0.5 * (s_old * xi_old + s_new * xi_new).dot(ds) + 0.5 * s_old * xi_old.squaredNorm() -
+         0.5 * s_new * xi_new.squaredNorm();
+}
+
 hm::Pair pair_constants(double E1, double nu1, double E2, double nu2, const ContactParams& c) {
   hm::Pair p;
   p.E_star = hm::effective_modulus(E1, nu1, E2, nu2);
@@ -430,16 +440,16 @@ void Engine::contact_kernel(double increment_dt) {
       const double mag_new = xi.norm();
       if (mag_new > 0) xi *= mag / mag_new;
       const double st = hm::tangential_stiffness(p, overlap);
-      loss -= 0.5 * (st - st_prev_[k]) * xi.squaredNorm();  // δ changed at fixed ξ_t
-      st_prev_[k] = st;
       auto slip = [&](const Vec3& a, const Vec3& b, const Vec3& oa, const Vec3& ob) {
         const Vec3 rel = b - a;
         return Vec3(rel - rel.dot(n) * n - (li * oa + lj * ob).cross(n));
       };
-      xi += increment_dt * slip(v_[i], v_[j], w_[i], w_[j]);  // ξ_t += v_s Δt at mid-step
+      const Vec3 xi_old = xi, ds = increment_dt * slip(v_[i], v_[j], w_[i], w_[j]);
+      xi += ds;  // ξ_t += v_s Δt at mid-step
       const Vec3 vs = slip(vi, vj, wi, wj);
       const hm::Tangential T = hm::tangential_force(p, st, xi, vs, N.total);
-      loss += T.slip_loss;
+      loss += spring_loss(st_prev_[k], xi_old, st, xi, ds);
+      st_prev_[k] = st;
       power -= T.damping.dot(vs);
       energy += 0.5 * st * xi.squaredNorm();
       force += T.force;
@@ -489,16 +499,16 @@ void Engine::plate_contact(std::size_t i, double increment_dt, Vec3& f, Vec3& t)
     Vec3& xi = plate_xi_[i];
     xi[2] = 0;  // the tangent plane of the plate is fixed
     const double st = hm::tangential_stiffness(p, overlap);
-    loss -= 0.5 * (st - plate_st_prev_[i]) * xi.squaredNorm();
-    plate_st_prev_[i] = st;
     auto slip = [&](const Vec3& v, const Vec3& w) {
       const Vec3 rel = -v;
       return Vec3(rel - rel.dot(n) * n - (l * w).cross(n));
     };
-    xi += increment_dt * slip(v_[i], w_[i]);
+    const Vec3 xi_old = xi, ds = increment_dt * slip(v_[i], w_[i]);
+    xi += ds;
     const Vec3 vs = slip(vi, wi);
     const hm::Tangential T = hm::tangential_force(p, st, xi, vs, N.total);
-    loss += T.slip_loss;
+    loss += spring_loss(plate_st_prev_[i], xi_old, st, xi, ds);
+    plate_st_prev_[i] = st;
     power -= T.damping.dot(vs);
     energy += 0.5 * st * xi.squaredNorm();
     force += T.force;

@@ -59,7 +59,7 @@ TEST(HertzMindlin, CoulombLimitResetsTheSpring) {
   EXPECT_TRUE(t.sliding);
   EXPECT_NEAR(t.force.norm(), 0.3 * fn, 1e-12);
   EXPECT_NEAR((-st * xi + t.damping - t.force).norm(), 0.0, 1e-12);  // spring + damping = limit
-  EXPECT_GT(t.slip_loss, 0.0);
+  EXPECT_LT(xi.norm(), 1e-6);  // the spring was shortened to the limit
   Vec3 small(1e-12, 0, 0);
   EXPECT_FALSE(hm::tangential_force(p, st, small, Vec3::Zero(), fn).sliding);
   Vec3 any(1e-9, 0, 0);

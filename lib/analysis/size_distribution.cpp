@@ -1,0 +1,39 @@
+#include "analysis/size_distribution.hpp"
+
+#include <algorithm>
+#include <numeric>
+#include <string>
+
+#include "core/errors.hpp"
+
+namespace dembreak {
+
+std::vector<SizePoint> cumulative_undersize(std::span<const double> size_ratio, std::span<const double> mass,
+                                            double initial_mass) {
+  if (size_ratio.size() != mass.size())
+    throw InputError("size distribution: " + std::to_string(size_ratio.size()) + " sizes but " +
+                     std::to_string(mass.size()) + " masses");
+  std::vector<std::size_t> order(size_ratio.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return size_ratio[a] < size_ratio[b]; });
+  std::vector<SizePoint> out;
+  double sum = 0;
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    sum += mass[order[k]];
+    const double x = size_ratio[order[k]];
+    // Fragments of equal size make one step of the curve.
+    if (k + 1 < order.size() && size_ratio[order[k + 1]] == x) continue;
+    out.push_back({x, sum / initial_mass});
+  }
+  return out;
+}
+
+double breakage_ratio(std::span<const double> size_ratio, std::span<const double> mass, double initial_mass,
+                      double cut) {
+  double debris = 0;
+  for (std::size_t k = 0; k < size_ratio.size(); ++k)
+    if (size_ratio[k] < cut) debris += mass[k];
+  return debris / initial_mass;
+}
+
+}  // namespace dembreak

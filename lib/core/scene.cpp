@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <set>
@@ -342,6 +343,7 @@ Scene parse_scene(const json& j, const std::string& origin) {
 }
 
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  if (std::filesystem::is_directory(path)) throw InputError(path + ": cannot read scene file: is a folder");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open scene file");
   std::stringstream buf;
@@ -350,7 +352,7 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   json j;
   try {
     j = json::parse(bytes);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse errors and out-of-range numbers (1e999)
     throw InputError(path + ": not valid JSON: " + e.what());
   }
   for (const auto& kv : overrides) {

@@ -199,7 +199,7 @@ void Engine::compute_time_step() {
 void Engine::kick_drift() {
   const double h = 0.5 * dt_, dt = dt_;
   const auto n = static_cast<std::ptrdiff_t>(x_.size());
-#pragma omp parallel for schedule(static) num_threads(setup_.threads)
+#pragma omp parallel for schedule(static) num_threads(setup_.threads) if (n >= setup_.parallel_min)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     v_[i] += h * inv_m_[i] * f_[i];
     w_[i] += h * inv_inertia_[i] * t_[i];
@@ -218,7 +218,7 @@ void Engine::update_neighbor_lists(bool force) {
     const Vec3 drift = mean - mean_ref_;
     double max_dev2 = 0, max_drop = 0;
     const auto nn = static_cast<std::ptrdiff_t>(n);
-#pragma omp parallel for schedule(static) num_threads(setup_.threads) reduction(max : max_dev2, max_drop)
+#pragma omp parallel for schedule(static) num_threads(setup_.threads) reduction(max : max_dev2, max_drop) if (nn >= setup_.parallel_min)
     for (std::ptrdiff_t i = 0; i < nn; ++i) {
       max_dev2 = std::max(max_dev2, (x_[i] - x_ref_[i] - drift).squaredNorm());
       max_drop = std::max(max_drop, z_plate_ref_[i] - x_[i][2]);
@@ -315,7 +315,9 @@ void Engine::rebuild_plate_list() {
   for (std::size_t i = 0; i < x_.size(); ++i) {
     const bool near = x_[i][2] - r_[i] < skin_;
     if (!near && near_plate_[i]) {  // leaving the list: the contact has ended
+      dissipated_[i] += 0.5 * plate_st_prev_[i] * plate_xi_[i].squaredNorm();
       plate_xi_[i].setZero();
+      plate_st_prev_[i] = 0;
       plate_power_prev_[i] = 0;
       plate_energy_[i] = 0;
       plate_force_[i] = 0;
@@ -328,7 +330,7 @@ void Engine::rebuild_plate_list() {
 void Engine::bond_kernel() {
   const double dt = dt_, t_new = time_ + dt_;
   const auto m = static_cast<std::ptrdiff_t>(ba_.size());
-#pragma omp parallel for schedule(static) num_threads(setup_.threads)
+#pragma omp parallel for schedule(static) num_threads(setup_.threads) if (m >= setup_.parallel_min)
   for (std::ptrdiff_t b = 0; b < m; ++b) {
     if (!intact_[b]) continue;
     const std::uint32_t i = ba_[b], j = bb_[b];
@@ -403,15 +405,16 @@ template <bool Friction, bool Rolling>
 void Engine::contact_kernel(double increment_dt) {
   const double h = 0.5 * dt_, dt = dt_;
   const auto c = static_cast<std::ptrdiff_t>(ci_.size());
-#pragma omp parallel for schedule(static) num_threads(setup_.threads)
+#pragma omp parallel for schedule(static) num_threads(setup_.threads) if (c >= setup_.parallel_min)
   for (std::ptrdiff_t k = 0; k < c; ++k) {
     const std::uint32_t i = ci_[k], j = cj_[k];
     const Vec3 d = x_[j] - x_[i];
     const double dist = d.norm();
     const double overlap = r_[i] + r_[j] - dist;
-    if (overlap <= 0) {  // apart: no force, the history ends
+    if (overlap <= 0) {  // apart: no force; the history ends and its spring energy is lost
+      diss_c_[k] = 0.5 * st_prev_[k] * xi_[k].squaredNorm();
       xi_[k].setZero();
-      st_prev_[k] = power_prev_[k] = energy_c_[k] = diss_c_[k] = 0;
+      st_prev_[k] = power_prev_[k] = energy_c_[k] = 0;
       cf_[k].setZero();
       cti_[k].setZero();
       ctj_[k].setZero();
@@ -477,7 +480,8 @@ template <bool Friction, bool Rolling>
 void Engine::plate_contact(std::size_t i, double increment_dt, Vec3& f, Vec3& t) {
   // The plate is the second body: n̂ = −ẑ from the sphere to the plate, R* = r, m* = m.
   const double overlap = r_[i] - x_[i][2];
-  if (overlap <= 0) {
+  if (overlap <= 0) {  // apart: the spring energy left (e.g. held by damping alone) is lost
+    dissipated_[i] += 0.5 * plate_st_prev_[i] * plate_xi_[i].squaredNorm();
     plate_xi_[i].setZero();
     plate_st_prev_[i] = plate_power_prev_[i] = plate_energy_[i] = plate_force_[i] = 0;
     return;
@@ -531,7 +535,7 @@ void Engine::gather_kick(bool kick, double increment_dt) {
   const auto n = static_cast<std::ptrdiff_t>(x_.size());
   const bool pf = terms_.pw_friction, pr = terms_.pw_rolling, plate = terms_.plate;
   bool bad = false;
-#pragma omp parallel for schedule(static) num_threads(setup_.threads) reduction(|| : bad)
+#pragma omp parallel for schedule(static) num_threads(setup_.threads) reduction(|| : bad) if (n >= setup_.parallel_min)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
     for (std::uint32_t e = bond_adj_start_[i]; e < bond_adj_start_[i + 1]; ++e) {

@@ -36,6 +36,8 @@ struct ImpactSetup {
   int threads = 1;
   int snapshots = 0;     // states written for animation, evenly in time (0: none)
   double neighbor_skin = 0.25;  // Verlet skin as a fraction of the smallest radius
+  std::ptrdiff_t parallel_min = 512;  // loops shorter than this run on one thread (a parallel
+                                      // region costs more than it saves); results do not depend on it
 };
 
 struct EnergySample {

@@ -38,6 +38,7 @@ ImpactSetup impact(double v, double angle, double end_time, int threads = 1) {
   s.angle_deg = angle;
   s.end_time = end_time;
   s.threads = threads;
+  s.parallel_min = 1;  // parallel loops even for this small cluster
   return s;
 }
 

@@ -1,0 +1,3 @@
+dembreak_component(bond
+  SOURCES bond.cpp
+  DEPS dembreak::core)

@@ -1,0 +1,163 @@
+#!/bin/bash
+# simulate from the outside: a hand-written assembly runs and writes the DESIGN §2 datasets and a
+# ParaView snapshot series (read back with VTK); every bad input fails with exit 2, names the
+# file, dataset or option and the value, and leaves no output behind.
+set -u
+BIN=$1
+SRC=$2
+PY=/usr/bin/python3
+TOOL=$BIN/simulate
+SCENE=$SRC/data/scenes/paper.json
+WORK=$(mktemp -d)
+trap 'rm -rf "$WORK"' EXIT
+fails=0
+fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+
+expect() {  # expect CODE MESSAGE ARGS...
+  local code=$1 msg=$2
+  shift 2
+  rm -f "$WORK/out.h5"
+  "$TOOL" "$@" >"$WORK/stdout" 2>"$WORK/stderr"
+  local rc=$?
+  [ "$rc" = "$code" ] || fail "exit $rc, expected $code: $* ($(cat "$WORK/stderr"))"
+  grep -qF -- "$msg" "$WORK/stderr" || fail "stderr lacks '$msg': $* -> $(cat "$WORK/stderr")"
+  grep -q '^simulate: error: ' "$WORK/stderr" || fail "no 'simulate: error:' prefix: $*"
+  [ ! -e "$WORK/out.h5" ] || fail "output left behind: $*"
+  ls "$WORK" | grep -q '\.tmp\.' && fail "temporary file left behind: $*"
+  return 0
+}
+
+# Hand-written inputs (h5py): one free sphere, a bonded pair, and the bad variants.
+$PY - "$WORK" <<'PYEOF' || fail "making inputs"
+import sys, h5py, numpy as np
+w = sys.argv[1]
+r = 1.43e-3
+def make(name, pos, rad, bonds=None, vel=None, extra=None):
+    with h5py.File(f"{w}/{name}.h5", "w") as f:
+        if pos is not None: f["/particles/position"] = np.array(pos, dtype=float)
+        if rad is not None: f["/particles/radius"] = np.array(rad, dtype=float)
+        if bonds is not None: f["/bonds/particles"] = np.array(bonds, dtype=np.int32)
+        if vel is not None: f["/particles/velocity"] = np.array(vel, dtype=float)
+        for k, v in (extra or {}).items(): f[k] = v
+make("one", [[0, 0, 0.01]], [r])
+make("pair", [[0, 0, 0.01], [2 * r, 0, 0.01]], [r, r], bonds=[[0, 1]])
+make("moving", [[0, 0, 0.01], [2 * r, 0, 0.01]], [r, r], bonds=[[0, 1]], vel=[[0, 0, -5], [0, 0, -5]])
+make("noradius", [[0, 0, 0.01]], None)
+make("badbond", [[0, 0, 0.01], [2 * r, 0, 0.01]], [r, r], bonds=[[0, 2]])
+make("nan", [[0, 0, np.nan], [2 * r, 0, 0.01]], [r, r])
+make("overlap", [[0, 0, 0.01], [1.9 * r, 0, 0.01]], [r, r])
+with open(f"{w}/text.h5", "w") as f: f.write("not hdf5")
+PYEOF
+
+# --help
+"$TOOL" --help >"$WORK/help" || fail "--help exit code"
+for word in Usage --velocity --angle --end-time --threads --snapshots --set --explain "Exit codes"; do
+  grep -qF -- "$word" "$WORK/help" || fail "--help lacks $word"
+done
+
+# A run: datasets and attributes of DESIGN §2, and the energy balance.
+"$TOOL" "$SCENE" "$WORK/pair.h5" --velocity 10 --angle 60 --end-time 2e-5 -o "$WORK/impact.h5" --snapshots 3 \
+  --set numerics.energy_interval=1e-6 >"$WORK/stdout" 2>"$WORK/stderr" || fail "pair run: $(cat "$WORK/stderr")"
+grep -q '^simulate: .* steps of 7.53e-08 s, broken bonds' "$WORK/stdout" || fail "summary: $(cat "$WORK/stdout")"
+$PY - "$WORK/impact.h5" <<'PYEOF' || fail "impact.h5 contents"
+import sys, json, math, h5py, numpy as np
+f = h5py.File(sys.argv[1])
+for d in ["/particles/position", "/particles/radius", "/particles/mass", "/particles/velocity",
+          "/particles/angular_velocity", "/particles/damage_ratio", "/initial/position", "/bonds/particles",
+          "/bonds/radius", "/bonds/length", "/bonds/intact", "/bonds/failure_mode", "/bonds/break_time",
+          "/energy/time", "/energy/kinetic", "/energy/bond", "/energy/contact", "/energy/dissipated",
+          "/energy/work", "/energy/total", "/history/time", "/history/broken_tension",
+          "/history/broken_compression", "/history/broken_shear", "/history/plate_force"]:
+    assert d in f, d
+a = f.attrs
+for k in ["tool", "version", "git_commit", "scene", "scene_name", "scene_sha256", "seed", "command_line",
+          "time_step", "velocity", "angle_deg", "end_time", "steps"]:
+    assert k in a, k
+assert a["velocity"] == 10 and a["angle_deg"] == 60
+assert json.loads(a["scene"])["numerics"]["energy_interval"] == 1e-6
+# The lowest sphere surface touches the plate at t = 0; mass from the scene's density.
+x0 = f["/initial/position"][:]
+r = f["/particles/radius"][:]
+assert abs((x0[:, 2] - r).min()) < 1e-15
+m = 4 / 3 * math.pi * r**3 * 2650
+assert np.allclose(f["/particles/mass"][:], m, rtol=1e-14)
+t = f["/energy/total"][:]
+assert len(t) == len(f["/energy/time"]) >= 20
+assert abs(t - t[0]).max() / f["/energy/kinetic"][0] < 3e-3  # measured 1.0e-3: first order from the damping kink at separation
+assert np.isnan(f["/bonds/break_time"][:]).all() == bool(f["/bonds/intact"][0])
+PYEOF
+# The snapshots open in VTK (what ParaView reads).
+[ -f "$WORK/impact.pvd" ] || fail "no impact.pvd"
+$PY - "$WORK" <<'PYEOF' || fail "VTU snapshots"
+import sys, glob, vtk
+files = sorted(glob.glob(sys.argv[1] + "/impact_snapshots/state_*.vtu"))
+assert len(files) == 3, files
+for fn in files:
+    r = vtk.vtkXMLUnstructuredGridReader()
+    r.SetFileName(fn)
+    r.Update()
+    g = r.GetOutput()
+    assert g.GetNumberOfPoints() == 2, g.GetNumberOfPoints()
+    pd, cd = g.GetPointData(), g.GetCellData()
+    for name in ["radius", "velocity", "damage_ratio"]:
+        assert pd.GetArray(name) is not None, name
+    for name in ["intact", "failure_mode", "stress_ratio"]:
+        assert cd.GetArray(name) is not None, name
+    assert abs(pd.GetArray("radius").GetValue(0) - 1.43e-3) < 1e-12
+PYEOF
+
+# The same run with 1 and 2 threads: bitwise-identical datasets.
+for n in 1 2; do
+  "$TOOL" "$SCENE" "$WORK/pair.h5" --velocity 30 --angle 45 --end-time 3e-5 -o "$WORK/t$n.h5" --threads $n >/dev/null 2>&1 ||
+    fail "threads $n run"
+done
+$PY - "$WORK/t1.h5" "$WORK/t2.h5" <<'PYEOF' || fail "1 vs 2 threads differ"
+import sys, h5py, numpy as np
+a, b = h5py.File(sys.argv[1]), h5py.File(sys.argv[2])
+names = []
+a.visititems(lambda n, o: names.append(n) if isinstance(o, h5py.Dataset) else None)
+for n in names:
+    assert np.array_equal(a[n][:], b[n][:], equal_nan=True), n
+PYEOF
+
+# Velocity 0 is allowed when the file carries velocities.
+"$TOOL" "$SCENE" "$WORK/moving.h5" --velocity 0 --angle 90 --end-time 1e-5 -o "$WORK/m.h5" >/dev/null 2>&1 ||
+  fail "--velocity 0 with /particles/velocity"
+
+# Bad input: exit 2, naming what is wrong.
+O=(-o "$WORK/out.h5")
+expect 2 "dataset /particles/radius: missing" "$SCENE" "$WORK/noradius.h5" --velocity 10 --angle 90 "${O[@]}"
+expect 2 "bond 0 refers to particle 2, but there are 2 particles" "$SCENE" "$WORK/badbond.h5" --velocity 10 --angle 90 "${O[@]}"
+expect 2 "/particles/position: row 0 is not finite" "$SCENE" "$WORK/nan.h5" --velocity 10 --angle 90 "${O[@]}"
+expect 2 "spheres 0 and 1 overlap by" "$SCENE" "$WORK/overlap.h5" --velocity 10 --angle 90 "${O[@]}"
+expect 2 "not an HDF5 file" "$SCENE" "$WORK/text.h5" --velocity 10 --angle 90 "${O[@]}"
+expect 2 "no such file" "$SCENE" "$WORK/missing.h5" --velocity 10 --angle 90 "${O[@]}"
+expect 2 "--angle: must be in (0, 90] degrees, got 0" "$SCENE" "$WORK/one.h5" --velocity 10 --angle 0 "${O[@]}"
+expect 2 "--angle: must be in (0, 90] degrees, got 95" "$SCENE" "$WORK/one.h5" --velocity 10 --angle 95 "${O[@]}"
+expect 2 "--velocity: must be a finite number >= 0, got -1" "$SCENE" "$WORK/one.h5" --velocity -1 --angle 90 "${O[@]}"
+expect 2 "--velocity: 0 is allowed only when" "$SCENE" "$WORK/one.h5" --velocity 0 --angle 90 "${O[@]}"
+expect 2 "--end-time: must be > 0, got 0" "$SCENE" "$WORK/one.h5" --velocity 10 --angle 90 --end-time 0 "${O[@]}"
+expect 2 "numerics.time_step_factor: must be in (0, 10], got 0" "$SCENE" "$WORK/one.h5" --velocity 10 --angle 90 \
+  --set numerics.time_step_factor=0 "${O[@]}"
+expect 2 "bond.tensile_strength: must be > 0, got -6e+07" "$SCENE" "$WORK/one.h5" --velocity 10 --angle 90 \
+  --set bond.tensile_strength=-6e7 "${O[@]}"
+expect 2 "output folder" "$SCENE" "$WORK/one.h5" --velocity 10 --angle 90 -o "$WORK/nowhere/out.h5"
+"$TOOL" "$SCENE" >/dev/null 2>"$WORK/stderr"
+[ $? = 2 ] && grep -q "Usage" "$WORK/stderr" || fail "missing arguments: exit 2 with Usage"
+
+# An unstable time-step factor stops the run with exit 1 and names the cause.
+"$TOOL" "$SCENE" "$WORK/pair.h5" --velocity 10 --angle 90 --end-time 2e-5 --set numerics.time_step_factor=2 \
+  -o "$WORK/out.h5" >/dev/null 2>"$WORK/stderr"
+[ $? = 1 ] || fail "unstable run: expected exit 1"
+grep -q "time-step factor 2 is above the stable range" "$WORK/stderr" || fail "unstable message: $(cat "$WORK/stderr")"
+[ ! -e "$WORK/out.h5" ] || fail "unstable run left output"
+
+# A run killed midway leaves no impact.h5.
+"$TOOL" "$SCENE" "$WORK/pair.h5" --velocity 10 --angle 90 --end-time 10 -o "$WORK/killed.h5" >/dev/null 2>&1 &
+sleep 1
+kill -9 $! 2>/dev/null
+wait $! 2>/dev/null
+[ ! -e "$WORK/killed.h5" ] || fail "killed run left killed.h5"
+
+echo "simulate.sh: $fails failures"
+[ "$fails" = 0 ]

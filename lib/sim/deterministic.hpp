@@ -1,6 +1,8 @@
 #pragma once
 // Reductions whose result does not depend on the thread count: fixed chunks summed in parallel,
 // then the chunk sums added in chunk order (DESIGN §5: a fixed summation order).
+#include <algorithm>
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -11,7 +13,14 @@ inline constexpr std::size_t reduction_chunk = 2048;
 template <class T, class F>
 T deterministic_sum(std::size_t n, int threads, F&& term, T zero = T{}) {
   const std::size_t chunks = (n + reduction_chunk - 1) / reduction_chunk;
-  std::vector<T> partial(chunks, zero);
+  // Up to 64 chunks (131,072 terms) on the stack: no allocation in the per-step loop.
+  std::array<T, 64> small;
+  std::vector<T> large;
+  T* partial = small.data();
+  if (chunks > small.size()) {
+    large.assign(chunks, zero);
+    partial = large.data();
+  }
 #pragma omp parallel for schedule(static) num_threads(threads) if (chunks > 1)
   for (std::size_t c = 0; c < chunks; ++c) {
     T s = zero;
@@ -20,7 +29,7 @@ T deterministic_sum(std::size_t n, int threads, F&& term, T zero = T{}) {
     partial[c] = s;
   }
   T total = zero;
-  for (const T& s : partial) total += s;
+  for (std::size_t c = 0; c < chunks; ++c) total += partial[c];
   return total;
 }
 

@@ -15,6 +15,8 @@ option(DEMBREAK_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(DEMBREAK_BENCHMARKS "Build the Google Benchmark kernels in bench/" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast)
+# sqrt as one instruction (no errno; dembreak never reads errno). IEEE results are unchanged.
+add_compile_options(-fno-math-errno)
 if(DEMBREAK_WERROR)
   add_compile_options(-Werror)
 endif()

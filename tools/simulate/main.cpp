@@ -2,6 +2,7 @@
 #include <omp.h>
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 
@@ -64,7 +65,14 @@ int main(int argc, char** argv) {
     if (setup.snapshots > 0) snapshots.emplace(tool.output());
     {
       cli::StderrProgress progress("simulate");
-      engine.run(progress.callback(), [&](const SnapshotView& s) {
+      const auto run_start = std::chrono::steady_clock::now();
+      const auto planned = static_cast<double>(engine.steps_planned());
+      auto report = [&](double fraction, const std::string& detail) {
+        char rate[64];
+        std::snprintf(rate, sizeof rate, ", %.3g steps/s", fraction * planned / std::max(cli::seconds_since(run_start), 1e-9));
+        progress.update(fraction, detail + rate);
+      };
+      engine.run(report, [&](const SnapshotView& s) {
         if (snapshots) (*snapshots)(s);
       });
     }

@@ -1,7 +1,7 @@
 include(GoogleTest)
 # Unit and verification tests: every tests/{unit,verification}/*.cpp is one GoogleTest binary,
-# labelled by its folder. Files named slow_*.cpp (paper-size runs) also carry the label "slow" and are
-# left out of the default suite (ctest -LE slow); run them with ctest -L slow.
+# labelled by its folder. Files named slow_*.cpp (paper-size runs) carry the label "slow" instead and
+# are left out of the default suite (ctest -LE slow); run them with ctest -L slow.
 function(dembreak_gtest_folder folder)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
   foreach(src ${sources})
@@ -22,12 +22,12 @@ function(dembreak_gtest_folder folder)
     set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
     target_compile_definitions(${target} PRIVATE DEMBREAK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                  DEMBREAK_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
-    set(labels ${folder})
+    # One label per test (gtest_discover_tests flattens a list value): the folder, or "slow".
+    set(label ${folder})
     if(stem MATCHES "^slow_")
-      list(APPEND labels slow)
+      set(label slow)
     endif()
-    gtest_discover_tests(${target} TEST_PREFIX "${folder}:" PROPERTIES LABELS "${labels}"
-                         DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(${target} TEST_PREFIX "${folder}:" PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
   endforeach()
 endfunction()
 dembreak_gtest_folder(unit)

@@ -6,6 +6,7 @@
 #include <gsl/gsl_odeiv2.h>
 
 #include <cmath>
+#include <iostream>
 #include <numbers>
 
 #include "physics/hertz_mindlin.hpp"
@@ -117,6 +118,8 @@ TEST(SingleSphere, ElasticImpactAgainstHertzTheory) {
   const double d_max = std::pow(15 * mass * v * v / (16 * e_star() * std::sqrt(r)), 0.4);
   const double integral = 0.4 * std::tgamma(0.4) * std::tgamma(0.5) / std::tgamma(0.9);
   const double t_c = 2 * d_max / v * integral;
+  std::cout << "Hertz e = 1: rebound/v " << i.v_out[2] / v << ", max overlap/theory " << i.max_overlap / d_max
+            << ", duration/theory " << i.duration / t_c << ", steps per contact " << t_c / i.dt << "\n";
   EXPECT_NEAR(i.v_out[2] / v, 1.0, 0.005);
   EXPECT_NEAR(i.max_overlap / d_max, 1.0, 0.01);
   EXPECT_NEAR(i.duration / t_c, 1.0, 0.01);
@@ -129,6 +132,8 @@ TEST(SingleSphere, RestitutionIsExactAndDurationMatchesTheOde) {
     const Impact i = drop(v, 90, e, 0.0);
     EXPECT_NEAR(i.v_out[2] / v / e, 1.0, 0.005) << "e = " << e;
     const OdeResult ode = ode_contact(v, e);
+    std::cout << "e = " << e << ": restitution/e " << i.v_out[2] / v / e << ", ODE restitution/e " << ode.restitution / e
+              << ", duration/ODE " << i.duration / ode.duration << "\n";
     EXPECT_NEAR(ode.restitution / e, 1.0, 1e-3) << "e = " << e;  // Antypov & Elliott (2011): exact
     EXPECT_NEAR(i.duration / ode.duration, 1.0, 0.01) << "e = " << e;
   }
@@ -150,6 +155,8 @@ TEST(SingleSphere, SlidingObliqueImpactsAgainstImpulseTheory) {
     const double th = angle * std::numbers::pi / 180, vn = v * std::sin(th), vt = v * std::cos(th);
     ASSERT_GT(vt, 3.5 * mu * (1 + e) * vn);
     const Impact i = drop(v, angle, e, mu);
+    std::cout << "sliding " << angle << " deg: v_t'/theory " << i.v_out[0] / (vt - mu * (1 + e) * vn) << ", spin/theory "
+              << i.w_out[1] / (2.5 * mu * (1 + e) * vn / r) << "\n";
     EXPECT_NEAR(i.v_out[0] / (vt - mu * (1 + e) * vn), 1.0, 0.005) << angle;
     EXPECT_NEAR(i.v_out[2] / (e * vn), 1.0, 0.005) << angle;
     EXPECT_NEAR(i.w_out[1] / (2.5 * mu * (1 + e) * vn / r), 1.0, 0.015) << angle;
@@ -179,6 +186,7 @@ TEST(SingleSphere, SecondOrderConvergenceInTheTimeStep) {
   const double err1 = std::abs(drop(v, 90, 1.0, 0.0, 0.2).v_out[2] - v);
   const double err2 = std::abs(drop(v, 90, 1.0, 0.0, 0.1).v_out[2] - v);
   const double err4 = std::abs(drop(v, 90, 1.0, 0.0, 0.05).v_out[2] - v);
+  std::cout << "rebound error at xi 0.2, 0.1, 0.05: " << err1 << " " << err2 << " " << err4 << " m/s\n";
   EXPECT_GT(err1 / err2, 3.0) << err1 << " " << err2;
   EXPECT_GT(err2 / err4, 3.0) << err2 << " " << err4;
 }

@@ -1,8 +1,11 @@
 # dembreak's reproducible DAG (DESIGN §1, §2). Usage:
-#   make -f Makefile.workflow            # install what is missing, build, run the demo scene
-#   make -f Makefile.workflow test       # install, build, run the test suite (what CI runs)
+#   make -f Makefile.workflow              # install what is missing, build, run the demo end to end
+#   make -f Makefile.workflow -j2          # the same, two impact cases at a time
+#   make -f Makefile.workflow test         # install, build, run the test suite (what CI runs)
 #   make -f Makefile.workflow SCENE=paper-80mm
-# Every output is written atomically by its tool, so an interrupted run resumes where it stopped.
+#   make -f Makefile.workflow case V=40 A=60
+# Targets, variables and the results layout: docs/workflow.md. Every output is written atomically
+# by its tool, so an interrupted run resumes where it stopped.
 
 SCENE   ?= demo
 BUILD   ?= build
@@ -13,11 +16,20 @@ LAUNCH  ?=
 JOBS    ?= 2
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release $(if $(CI),-DDEMBREAK_WERROR=ON,)
 
-.PHONY: all build deps test test-slow asan clean pipeline
+.PHONY: all build deps test test-slow asan clean pipeline sweep figures report case master-curve
 .DELETE_ON_ERROR:
 
-all: build
-	@$(MAKE) --no-print-directory -f Makefile.workflow pipeline SCENE=$(SCENE)
+# The DAG targets first build the tools, then run the DAG in a second make, so that the DAG sees
+# the binaries' real mtimes. BIN=DIR on the command line takes the tools from DIR and skips the
+# build (the e2e test runs the DAG with the tools of its own build directory).
+DAG_GOALS := all sweep figures report case master-curve
+ifeq ($(origin BIN),command line)
+$(DAG_GOALS): %: dag-%
+else
+$(DAG_GOALS): build
+	@$(MAKE) --no-print-directory -f Makefile.workflow dag-$@ SCENE=$(SCENE)
+endif
+pipeline: all
 
 deps:
 	@scripts/install-deps

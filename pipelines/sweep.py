@@ -1,0 +1,49 @@
+#!/usr/bin/python3
+"""sweep.py SCENE.json [--steepest]: the impact cases of a scene's sweep, as the DAG names them.
+
+Prints one word per case, `v<velocity>_a<angle>` (numbers in %g form, e.g. v40_a60, v12.5_a90),
+velocities outer and angles inner in the scene's order: every `impact.velocities` × every
+`impact.angles_deg` (DESIGN §3). With --steepest only the cases at the largest angle (the normal
+impacts, θ = 90°, when the sweep has them: paper Fig. 5). Exit 2 with a message naming the file
+and key when the sweep cannot be read; the tools validate the values themselves.
+"""
+import json
+import sys
+
+
+def fail(message):
+    print(f"sweep.py: error: {message}", file=sys.stderr)
+    sys.exit(2)
+
+
+def numbers(impact, path, key):
+    values = impact.get(key)
+    if not isinstance(values, list) or not values:
+        fail(f"{path}: impact.{key}: must be a non-empty list of numbers, got {json.dumps(values)}")
+    for v in values:
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            fail(f"{path}: impact.{key}: must be a non-empty list of numbers, got {json.dumps(v)}")
+    return values
+
+
+def main(argv):
+    if len(argv) < 2 or argv[1].startswith("-"):
+        fail("usage: sweep.py SCENE.json [--steepest]")
+    path = argv[1]
+    try:
+        with open(path, encoding="utf-8") as f:
+            scene = json.load(f)
+    except (OSError, ValueError) as e:
+        fail(f"{path}: cannot read the scene: {e}")
+    impact = scene.get("impact") if isinstance(scene, dict) else None
+    if not isinstance(impact, dict):
+        fail(f"{path}: impact: must be an object, got {json.dumps(impact)}")
+    velocities = numbers(impact, path, "velocities")
+    angles = numbers(impact, path, "angles_deg")
+    if "--steepest" in argv[2:]:
+        angles = [max(angles)]
+    print(" ".join(f"v{v:g}_a{a:g}" for v in velocities for a in angles))
+
+
+if __name__ == "__main__":
+    main(sys.argv)

@@ -37,8 +37,8 @@ deps:
 # The tools are part of the DAG: cmake only relinks what changed, so their mtimes drive reruns.
 build: deps
 	@test -f $(BUILD)/CMakeCache.txt || cmake -S . -B $(BUILD) $(CMAKE_FLAGS) >/dev/null
-	@cmake --build $(BUILD) -j$(JOBS) | grep -Ev '^\[|^-- |Built target|Consolidate compiler|^$$' || true
-	@test -x $(BIN)/pack || { echo "build failed" >&2; exit 1; }
+	@cmake --build $(BUILD) -j$(JOBS) >$(BUILD)/build.log 2>&1 || { cat $(BUILD)/build.log; echo "build failed (log: $(BUILD)/build.log)" >&2; exit 1; }
+	@grep -E 'warning:' $(BUILD)/build.log || true
 
 test: build
 	cd $(BUILD) && ctest -LE slow --output-on-failure -j$(JOBS)

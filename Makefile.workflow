@@ -52,6 +52,7 @@ asan: deps
 	ctest --preset asan -j$(JOBS) --output-on-failure
 
 include pipelines/pipeline.mk
+include pipelines/convergence.mk
 
 clean:
 	rm -rf $(RESULTS)

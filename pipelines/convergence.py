@@ -1,0 +1,265 @@
+#!/usr/bin/python3
+"""Speed versus accuracy tables (issue 7; pipelines/convergence.mk, docs/speed-accuracy.md).
+
+  convergence.py DIR OUTPUT...            tabulate the runs into DIR/table.{md,csv}, DIR/convergence.png
+  convergence.py --expect-abort OUT -- COMMAND...
+                                          run a simulate that must stop (ξ past the limit) and
+                                          record its exit code and message in OUT (JSON)
+
+Each OUTPUT is DIR/<knob>/v<V>_a<A>/psd.json (a finished run) or .../abort.json. A run's row
+joins psd.json (damage and breakage ratio, fragments, initial bonds), the root attributes of
+impact.h5 (max_energy_error, steps, time_step) and impact.time.json (wall and CPU seconds of
+simulate, from timed.py). Resolution rows add the particle count and the solid fraction of the
+packing (Σ r³ / R³, from packing.h5). Relative differences are against the finest setting of
+each knob: the smallest ξ, the largest R/r̄ (mean over seeds), the scene as it is (switches).
+"""
+import csv
+import json
+import math
+import os
+import re
+import statistics
+import subprocess
+import sys
+import time
+
+COLUMNS = ["knob", "setting", "seed", "angle_deg", "velocity", "status", "particles", "solid_fraction",
+           "bonds", "time_step", "steps", "damage_ratio", "breakage_ratio", "fragments", "max_energy_error",
+           "wall_s", "cpu_s", "bond_steps_per_s", "message"]
+
+
+def expect_abort(out, command):
+    """Run COMMAND; record exit code and last stderr line. A run that does not abort is recorded too."""
+    start = time.monotonic()
+    proc = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, check=False)
+    wall = time.monotonic() - start
+    lines = [l for l in proc.stderr.splitlines() if "error:" in l] or proc.stderr.strip().splitlines()[-1:]
+    record = {"command": command, "exit_code": proc.returncode, "wall_seconds": round(wall, 3),
+              "aborted": proc.returncode == 1, "message": lines[-1] if lines else "",
+              "summary": proc.stdout.strip()}
+    output = command[command.index("-o") + 1] if "-o" in command else None
+    if output and os.path.exists(output):
+        os.remove(output)  # the study wants the abort, not a result past the limit
+    print(f"convergence: {out}: exit {proc.returncode}: {record['message']}")
+    temp = f"{out}.tmp.{os.getpid()}"
+    with open(temp, "w", encoding="utf-8") as f:
+        json.dump(record, f, indent=1)
+        f.write("\n")
+    os.replace(temp, out)
+    return 0 if proc.returncode in (0, 1) else proc.returncode
+
+
+def h5_attrs(path):
+    import h5py
+    with h5py.File(path, "r") as f:
+        return {k: (v.decode() if isinstance(v, bytes) else v) for k, v in f.attrs.items()}
+
+
+def packing_info(path):
+    import h5py
+    import numpy as np
+    scene = json.loads(h5_attrs(path).get("scene", "{}") or "{}")
+    with h5py.File(path, "r") as f:
+        r = np.asarray(f["/particles/radius"])
+    radius = scene.get("assembly", {}).get("radius")
+    phi = float(np.sum(r ** 3) / radius ** 3) if radius else float("nan")
+    return len(r), phi
+
+
+def parse_knob(name):
+    if m := re.fullmatch(r"xi([0-9.eE+-]+)", name):
+        return "time-step factor", m.group(1), ""
+    if m := re.fullmatch(r"res([0-9.]+)_s([0-9]+)", name):
+        return "resolution R/r", m.group(1), m.group(2)
+    if m := re.fullmatch(r"sw-(.+)", name):
+        return "switch", m.group(1), ""
+    return name, "", ""
+
+
+def row_of(root, path):
+    case_dir = os.path.dirname(path)
+    knob_dir = os.path.basename(os.path.dirname(case_dir))
+    knob, setting, seed = parse_knob(knob_dir)
+    m = re.fullmatch(r"v([0-9.]+)_a([0-9.]+)", os.path.basename(case_dir))
+    row = dict.fromkeys(COLUMNS, "")
+    row.update(knob=knob, setting=setting, seed=seed, velocity=float(m.group(1)), angle_deg=float(m.group(2)))
+    if path.endswith("abort.json"):
+        with open(path, encoding="utf-8") as f:
+            a = json.load(f)
+        row.update(status="aborted (exit 1)" if a["aborted"] else f"ran (exit {a['exit_code']})",
+                   wall_s=a["wall_seconds"], message=a["message"].replace("|", "/").replace(",", ";"))
+        return row
+    with open(path, encoding="utf-8") as f:
+        psd = json.load(f)
+    attrs = h5_attrs(os.path.join(case_dir, "impact.h5"))
+    timing_path = os.path.join(case_dir, "impact.time.json")
+    timing = json.load(open(timing_path, encoding="utf-8")) if os.path.exists(timing_path) else {}
+    bonds = psd["bonds"]["initial"]
+    steps = int(attrs["steps"])
+    # Cost: the CPU seconds of the simulate process (timed.py: user + system), which a loaded,
+    # shared machine inflates far less than the wall time; bond-steps/s is per CPU second.
+    wall = timing.get("wall_seconds", float("nan"))
+    cpu = timing.get("cpu_seconds", float("nan"))
+    row.update(status="ok", bonds=bonds, time_step=float(attrs["time_step"]), steps=steps,
+               damage_ratio=psd["damage_ratio"], breakage_ratio=psd["breakage_ratio"],
+               fragments=psd["fragments"]["count"], max_energy_error=float(attrs["max_energy_error"]),
+               wall_s=wall, cpu_s=cpu, bond_steps_per_s=bonds * steps / cpu if cpu and cpu > 0 else float("nan"))
+    packing = os.path.join(os.path.dirname(case_dir), "packing.h5")
+    if os.path.exists(packing):
+        row["particles"], row["solid_fraction"] = packing_info(packing)
+    return row
+
+
+def fmt(v, spec):
+    if v == "" or v is None or (isinstance(v, float) and math.isnan(v)):
+        return ""
+    return format(v, spec)
+
+
+def rel(a, b):
+    return (a - b) / b if b else float("nan")
+
+
+def tables(rows):
+    md = []
+    angles = sorted({r["angle_deg"] for r in rows})
+    ok = [r for r in rows if r["status"] == "ok"]
+
+    xi = [r for r in rows if r["knob"] == "time-step factor"]
+    if xi:
+        md += ["## Time-step factor ξ (Eq. 16)", "",
+               "ΔD_r: relative difference of the damage ratio from the smallest ξ.", "",
+               "| θ (°) | ξ | status | Δt (s) | steps | D_r | ΔD_r | B_r | fragments | energy error | CPU (s) | bond-steps/s |",
+               "|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+        for a in angles:
+            sub = sorted([r for r in xi if r["angle_deg"] == a], key=lambda r: float(r["setting"]))
+            ref = next((r for r in sub if r["status"] == "ok"), None)
+            for r in sub:
+                if r["status"] != "ok":
+                    md.append(f"| {a:g} | {r['setting']} | {r['status']} | | | | | | | | {fmt(r['wall_s'], '.1f')} (wall) | |")
+                    continue
+                md.append(f"| {a:g} | {r['setting']} | ok | {r['time_step']:.3g} | {r['steps']:,} | {r['damage_ratio']:.4f} | "
+                          f"{rel(r['damage_ratio'], ref['damage_ratio']):+.2%} | {r['breakage_ratio']:.4f} | {r['fragments']} | "
+                          f"{r['max_energy_error']:.2g} | {r['cpu_s']:.1f} | {r['bond_steps_per_s']:.3g} |")
+        aborts = [r for r in xi if r["status"] != "ok"]
+        for r in aborts:
+            md += ["", f"ξ = {r['setting']}, θ = {r['angle_deg']:g}°: {r['status']}: `{r['message']}`"]
+        md.append("")
+
+    res = [r for r in ok if r["knob"] == "resolution R/r"]
+    if res:
+        md += ["## Resolution R/r̄ (particle radii scaled, assembly radius, materials and bond strengths fixed)", "",
+               "Per setting: mean ± sample standard deviation over the pack seeds; ΔD_r from the finest mean.", "",
+               "| θ (°) | R/r̄ | seeds | particles | φ | bonds | D_r | sd | ΔD_r | B_r | fragments | energy error | CPU (s) | bond-steps/s |",
+               "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+        for a in angles:
+            by_k = {}
+            for r in res:
+                if r["angle_deg"] == a:
+                    by_k.setdefault(float(r["setting"]), []).append(r)
+            if not by_k:
+                continue
+            ref = statistics.mean(r["damage_ratio"] for r in by_k[max(by_k)])
+            for k in sorted(by_k):
+                g = by_k[k]
+                d = [r["damage_ratio"] for r in g]
+                sd = statistics.stdev(d) if len(d) > 1 else float("nan")
+                mean = lambda key: statistics.mean(float(r[key]) for r in g)
+                md.append(f"| {a:g} | {k:g} | {len(g)} | {mean('particles'):,.0f} | {mean('solid_fraction'):.3f} | "
+                          f"{mean('bonds'):,.0f} | {statistics.mean(d):.4f} | {fmt(sd, '.4f')} | "
+                          f"{rel(statistics.mean(d), ref):+.2%} | {mean('breakage_ratio'):.4f} | {mean('fragments'):.0f} | "
+                          f"{max(r['max_energy_error'] for r in g):.2g} | {mean('cpu_s'):.1f} | {mean('bond_steps_per_s'):.3g} |")
+        md.append("")
+
+    sw = [r for r in ok if r["knob"] == "switch"]
+    if sw:
+        md += ["## Physics switches (one changed at a time from the scene)", "",
+               "| θ (°) | switch | D_r | ΔD_r | B_r | fragments | energy error | steps | CPU (s) | bond-steps/s | cost vs base |",
+               "|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+        for a in angles:
+            sub = [r for r in sw if r["angle_deg"] == a]
+            base = next((r for r in sub if r["setting"] == "base"), None)
+            for r in sorted(sub, key=lambda r: (r["setting"] != "base", r["setting"])):
+                d = rel(r["damage_ratio"], base["damage_ratio"]) if base else float("nan")
+                c = r["cpu_s"] / base["cpu_s"] if base else float("nan")
+                md.append(f"| {a:g} | {r['setting']} | {r['damage_ratio']:.4f} | {d:+.2%} | {r['breakage_ratio']:.4f} | "
+                          f"{r['fragments']} | {r['max_energy_error']:.2g} | {r['steps']:,} | {r['cpu_s']:.1f} | "
+                          f"{r['bond_steps_per_s']:.3g} | {c:.2f} |")
+        md.append("")
+    return md
+
+
+GNUPLOT = r"""
+set terminal pngcairo size 1400,560 enhanced font "DejaVu Sans,13" linewidth 1.5
+set output '{png}'
+set datafile separator ','
+set multiplot layout 1,2 title "{title}"
+set logscale x
+set grid lc rgb '#dddddd'
+set xlabel 'cost: CPU seconds of simulate (one thread)'
+set key top right box opaque
+do for [a in "{angles}"] {{
+  set title sprintf('θ = %s°', a)
+  set ylabel 'damage ratio D_r'
+  plot '{csv}' using (strcol(1) eq 'time-step factor' && strcol(4) eq a && strcol(6) eq 'ok' ? $17 : 1/0):12 \
+         with linespoints pt 7 ps 1.2 lc rgb '#1b9e77' title 'ξ (labels)', \
+       '' using (strcol(1) eq 'time-step factor' && strcol(4) eq a && strcol(6) eq 'ok' ? $17 : 1/0):12:2 \
+         with labels offset 0,1 font ",10" notitle, \
+       '' using (strcol(1) eq 'resolution R/r' && strcol(4) eq a ? $17 : 1/0):12 \
+         with points pt 5 ps 1.0 lc rgb '#d95f02' title 'R/r̄ (seeds)', \
+       '' using (strcol(1) eq 'resolution R/r' && strcol(4) eq a && strcol(3) eq '1' ? $17 : 1/0):12:2 \
+         with labels offset 0,-1 font ",10" tc rgb '#d95f02' notitle, \
+       '' using (strcol(1) eq 'switch' && strcol(4) eq a ? $17 : 1/0):12 \
+         with points pt 9 ps 1.4 lc rgb '#7570b3' title 'switches', \
+       '' using (strcol(1) eq 'switch' && strcol(4) eq a ? $17 : 1/0):12:2 \
+         with labels offset 0,-1 rotate by 30 font ",9" tc rgb '#7570b3' notitle
+}}
+unset multiplot
+"""
+
+
+def write_atomic(path, text):
+    temp = f"{path}.tmp.{os.getpid()}"
+    with open(temp, "w", encoding="utf-8") as f:
+        f.write(text)
+    os.replace(temp, path)
+
+
+def tabulate(root, outputs):
+    rows = [row_of(root, p) for p in outputs]
+    csv_path = os.path.join(root, "table.csv")
+    temp = f"{csv_path}.tmp.{os.getpid()}"
+    with open(temp, "w", newline="", encoding="utf-8") as f:
+        w = csv.writer(f)
+        w.writerow(COLUMNS)
+        for r in rows:
+            w.writerow(["%g" % r[c] if isinstance(r[c], float) else r[c] for c in COLUMNS])
+    os.replace(temp, csv_path)
+    ok = [r for r in rows if r["status"] == "ok"]
+    title = f"{os.path.normpath(root)}: v = {rows[0]['velocity']:g} m/s" if rows else root
+    md = [f"# Speed versus accuracy: {os.path.normpath(root)}", "",
+          f"{len(ok)} runs ({sum(r['cpu_s'] for r in ok if isinstance(r['cpu_s'], float)):.0f} CPU s of simulate, one thread each); "
+          "generated by pipelines/convergence.py from the files of pipelines/convergence.mk.", ""]
+    md += tables(rows)
+    write_atomic(os.path.join(root, "table.md"), "\n".join(md) + "\n")
+    angles = " ".join(sorted({f"{r['angle_deg']:g}" for r in rows}, key=float))
+    png = os.path.join(root, "convergence.png")
+    script = GNUPLOT.format(png=png + ".tmp.png", csv=csv_path, angles=angles, title=title)
+    subprocess.run(["gnuplot"], input=script, text=True, check=True)
+    os.replace(png + ".tmp.png", png)
+    print(f"convergence: {len(rows)} runs tabulated in {os.path.join(root, 'table.md')}, plot {png}")
+    return 0
+
+
+def main(argv):
+    if len(argv) >= 4 and argv[1] == "--expect-abort" and "--" in argv:
+        k = argv.index("--")
+        return expect_abort(argv[2], argv[k + 1:])
+    if len(argv) < 3:
+        print(__doc__, file=sys.stderr)
+        return 2
+    return tabulate(argv[1], argv[2:])
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

@@ -1,0 +1,80 @@
+// The long-run extreme (issue 7): energy drift over 10⁶ steps, measured and bounded. Label "slow"
+// (ctest -L slow), left out of the default suite.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+
+#include "core/rng.hpp"
+#include "sim/engine.hpp"
+#include "support/test_scene.hpp"
+
+using namespace dembreak;
+
+namespace {
+/// A jittered 3×3×3 cubic lattice (radii in [0.9, 1] r̄), bonded by |xA − xB| ≤ 1.1 (rA + rB),
+/// every sphere given a random velocity of ~0.05 m/s and spin of ~50 rad/s: a free body
+/// vibrating in all its bond modes (no plate, no damping path: e = 1, unbreakable bonds).
+Assembly vibrating_cluster() {
+  const double rbar = 1.43e-3, spacing = 2.02 * rbar;
+  Rng rng(5);
+  Vec3Array x;
+  std::vector<double> r;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      for (int k = 0; k < 3; ++k) {
+        x.emplace_back(spacing * Vec3(i, j, k) + 0.02 * rbar * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)));
+        r.push_back(rbar * rng.uniform(0.9, 1.0));
+      }
+  std::vector<std::pair<int, int>> bonds;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    for (std::size_t j = i + 1; j < x.size(); ++j)
+      if ((x[j] - x[i]).norm() <= 1.1 * (r[i] + r[j])) bonds.emplace_back(static_cast<int>(i), static_cast<int>(j));
+  Assembly a = test::make_assembly(x, r, bonds);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    a.velocity[i] = 0.05 * Vec3(rng.normal(), rng.normal(), rng.normal());
+    a.angular_velocity[i] = 50 * Vec3(rng.normal(), rng.normal(), rng.normal());
+  }
+  a.has_velocities = true;
+  return a;
+}
+}  // namespace
+
+TEST(SlowExtremes, EnergyDriftPerMillionSteps) {
+  const Scene scene = test::paper_scene({"plate=null", "contact.particle_particle.restitution=1",
+                                         "contact.particle_particle.static_friction=0",
+                                         "contact.particle_particle.rolling_friction=0", "bond.tensile_strength=1e300",
+                                         "bond.compressive_strength=1e300", "bond.shear_strength=1e300",
+                                         "numerics.energy_interval=1e-5", "numerics.energy_tolerance=1"});
+  const Assembly a = vibrating_cluster();
+  ImpactSetup setup;
+  setup.velocity = 0;
+  setup.end_time = 1;
+  Engine e(scene, a, setup);
+  const std::int64_t steps = 1000000;
+  const double e0 = e.energy().front().total;
+  for (std::int64_t s = 0; s < steps; ++s) e.step();
+  ASSERT_EQ(e.steps(), steps);
+  // Secular drift: a least-squares slope of E_total(t) over the samples, per 10⁶ steps, relative
+  // to the initial energy; the worst excursion too. Velocity Verlet is symplectic for the linear
+  // bonds (constant K): the error oscillates at O(Δt²) and does not grow. The small rotation of
+  // the bond frames (not symplectic) may add a slow drift: bounded here at 1e-5 per 10⁶ steps.
+  double st = 0, se = 0, stt = 0, ste = 0;
+  const auto& en = e.energy();
+  for (const auto& s : en) {
+    st += s.time;
+    se += s.total;
+    stt += s.time * s.time;
+    ste += s.time * s.total;
+  }
+  const double n = static_cast<double>(en.size());
+  const double slope = (n * ste - st * se) / (n * stt - st * st);  // J/s
+  const double drift = slope * e.time_step() * 1e6 / e0;
+  std::cout << "long run: " << steps << " steps of " << e.time_step() << " s, " << a.bond_count()
+            << " bonds, drift per 1e6 steps " << drift << " of E_total(0) = " << e0
+            << " J, max excursion " << e.max_energy_error() << "\n";
+  EXPECT_LT(std::abs(drift), 1e-5);  // measured 8.3e-7 (max excursion 6.9e-4)
+  EXPECT_LT(e.max_energy_error(), 1e-2);
+  EXPECT_EQ(e.broken(ebpm::FailureMode::tension) + e.broken(ebpm::FailureMode::compression) +
+                e.broken(ebpm::FailureMode::shear), 0);
+}

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "core/rng.hpp"
 #include "core/scene.hpp"
 #include "sim/assembly.hpp"
 
@@ -29,6 +30,30 @@ inline Assembly make_assembly(const Vec3Array& x, const std::vector<double>& r,
     a.bond_length.push_back((x[static_cast<std::size_t>(j)] - x[static_cast<std::size_t>(i)]).norm());
   }
   return a;
+}
+
+/// An n×n×n cubic lattice at spacing 2.02 r̄ (r̄ = 1.43 mm, the paper's mean radius), bonded by the
+/// paper's rule |xA − xB| ≤ 1.1 (rA + rB) by brute force (independent of `bond`). jitter = 0 gives
+/// equal radii r̄ on an exact lattice (mirror-symmetric in x and y); otherwise radii uniform in
+/// [0.9, 1] r̄ and positions jittered by ±jitter r̄, drawn from Rng(seed).
+inline Assembly lattice_cluster(int n, std::uint64_t seed, double jitter = 0.02) {
+  const double rbar = 1.43e-3, spacing = 2.02 * rbar;
+  Rng rng(seed);
+  Vec3Array x;
+  std::vector<double> r;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) {
+        Vec3 p = spacing * Vec3(i, j, k);
+        if (jitter > 0) p += jitter * rbar * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+        x.push_back(p);
+        r.push_back(jitter > 0 ? rbar * rng.uniform(0.9, 1.0) : rbar);
+      }
+  std::vector<std::pair<int, int>> bonds;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    for (std::size_t j = i + 1; j < x.size(); ++j)
+      if ((x[j] - x[i]).norm() <= 1.1 * (r[i] + r[j])) bonds.emplace_back(static_cast<int>(i), static_cast<int>(j));
+  return make_assembly(x, r, bonds);
 }
 
 }  // namespace dembreak::test

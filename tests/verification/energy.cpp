@@ -12,25 +12,7 @@
 using namespace dembreak;
 
 namespace {
-/// A jittered n×n×n cubic lattice of spheres with radii in [0.9, 1.1] r̄, bonded by the paper's
-/// rule |xA − xB| ≤ 1.1 (rA + rB) (brute force: independent of `bond`).
-Assembly cluster(int n, std::uint64_t seed) {
-  const double rbar = 1.43e-3, spacing = 2.02 * rbar;
-  Rng rng(seed);
-  Vec3Array x;
-  std::vector<double> r;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      for (int k = 0; k < n; ++k) {
-        x.emplace_back(spacing * Vec3(i, j, k) + 0.02 * rbar * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)));
-        r.push_back(rbar * rng.uniform(0.9, 1.0));
-      }
-  std::vector<std::pair<int, int>> bonds;
-  for (std::size_t i = 0; i < x.size(); ++i)
-    for (std::size_t j = i + 1; j < x.size(); ++j)
-      if ((x[j] - x[i]).norm() <= 1.1 * (r[i] + r[j])) bonds.emplace_back(static_cast<int>(i), static_cast<int>(j));
-  return test::make_assembly(x, r, bonds);
-}
+Assembly cluster(int n, std::uint64_t seed) { return test::lattice_cluster(n, seed); }
 
 ImpactSetup impact(double v, double angle, double end_time, int threads = 1) {
   ImpactSetup s;

@@ -33,29 +33,7 @@ std::vector<std::string> operator+(std::vector<std::string> a, const std::vector
 
 double mass_of(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r * rho; }
 
-/// An n×n×n cubic lattice at spacing 2.02 r̄, bonded by the paper's rule |xA − xB| ≤ 1.1 (rA + rB)
-/// (brute force, independent of `bond`). jitter = 0 gives equal radii r̄ on an exact lattice
-/// (mirror-symmetric in x and y); otherwise radii in [0.9, 1] r̄ and positions jittered by
-/// ±jitter r̄.
-Assembly cluster(int n, std::uint64_t seed, double jitter = 0.02) {
-  const double spacing = 2.02 * rbar;
-  Rng rng(seed);
-  Vec3Array x;
-  std::vector<double> r;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      for (int k = 0; k < n; ++k) {
-        Vec3 p = spacing * Vec3(i, j, k);
-        if (jitter > 0) p += jitter * rbar * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
-        x.push_back(p);
-        r.push_back(jitter > 0 ? rbar * rng.uniform(0.9, 1.0) : rbar);
-      }
-  std::vector<std::pair<int, int>> bonds;
-  for (std::size_t i = 0; i < x.size(); ++i)
-    for (std::size_t j = i + 1; j < x.size(); ++j)
-      if ((x[j] - x[i]).norm() <= 1.1 * (r[i] + r[j])) bonds.emplace_back(static_cast<int>(i), static_cast<int>(j));
-  return test::make_assembly(x, r, bonds);
-}
+Assembly cluster(int n, std::uint64_t seed, double jitter = 0.02) { return test::lattice_cluster(n, seed, jitter); }
 
 ImpactSetup impact(double v, double angle, double end_time) {
   ImpactSetup s;

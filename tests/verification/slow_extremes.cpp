@@ -16,22 +16,9 @@ namespace {
 /// every sphere given a random velocity of ~0.05 m/s and spin of ~50 rad/s: a free body
 /// vibrating in all its bond modes (no plate, no damping path: e = 1, unbreakable bonds).
 Assembly vibrating_cluster() {
-  const double rbar = 1.43e-3, spacing = 2.02 * rbar;
-  Rng rng(5);
-  Vec3Array x;
-  std::vector<double> r;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      for (int k = 0; k < 3; ++k) {
-        x.emplace_back(spacing * Vec3(i, j, k) + 0.02 * rbar * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)));
-        r.push_back(rbar * rng.uniform(0.9, 1.0));
-      }
-  std::vector<std::pair<int, int>> bonds;
-  for (std::size_t i = 0; i < x.size(); ++i)
-    for (std::size_t j = i + 1; j < x.size(); ++j)
-      if ((x[j] - x[i]).norm() <= 1.1 * (r[i] + r[j])) bonds.emplace_back(static_cast<int>(i), static_cast<int>(j));
-  Assembly a = test::make_assembly(x, r, bonds);
-  for (std::size_t i = 0; i < x.size(); ++i) {
+  Rng rng(6);  // the velocities; the lattice draws from its own Rng(5)
+  Assembly a = test::lattice_cluster(3, 5);
+  for (std::size_t i = 0; i < a.size(); ++i) {
     a.velocity[i] = 0.05 * Vec3(rng.normal(), rng.normal(), rng.normal());
     a.angular_velocity[i] = 50 * Vec3(rng.normal(), rng.normal(), rng.normal());
   }
@@ -73,7 +60,7 @@ TEST(SlowExtremes, EnergyDriftPerMillionSteps) {
   std::cout << "long run: " << steps << " steps of " << e.time_step() << " s, " << a.bond_count()
             << " bonds, drift per 1e6 steps " << drift << " of E_total(0) = " << e0
             << " J, max excursion " << e.max_energy_error() << "\n";
-  EXPECT_LT(std::abs(drift), 1e-5);  // measured 8.3e-7 (max excursion 6.9e-4)
+  EXPECT_LT(std::abs(drift), 1e-5);  // measured 5.8e-7 (max excursion 4.8e-4)
   EXPECT_LT(e.max_energy_error(), 1e-2);
   EXPECT_EQ(e.broken(ebpm::FailureMode::tension) + e.broken(ebpm::FailureMode::compression) +
                 e.broken(ebpm::FailureMode::shear), 0);

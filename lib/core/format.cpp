@@ -29,4 +29,10 @@ std::string num(double x) {
   return buf;
 }
 
+std::string format_number(const char* format, double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, x);
+  return buf;
+}
+
 }  // namespace dembreak

@@ -42,6 +42,24 @@ double spring_loss(double s_old, const Vec3& xi_old, double s_new, const Vec3& x
          0.5 * s_new * xi_new.squaredNorm();
 }
 
+/// Per-particle lists (CSR) of the pairs (first[k], second[k]) a particle belongs to, in pair
+/// order: entry 2k for the first particle, 2k + 1 for the second.
+void build_adjacency(std::size_t n, const std::vector<std::uint32_t>& first, const std::vector<std::uint32_t>& second,
+                     std::vector<std::uint32_t>& start, std::vector<std::uint32_t>& entries) {
+  start.assign(n + 1, 0);
+  for (std::size_t k = 0; k < first.size(); ++k) {
+    ++start[first[k] + 1];
+    ++start[second[k] + 1];
+  }
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  entries.resize(2 * first.size());
+  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+  for (std::uint32_t k = 0; k < first.size(); ++k) {
+    entries[fill[first[k]]++] = 2 * k;
+    entries[fill[second[k]]++] = 2 * k + 1;
+  }
+}
+
 hm::Pair pair_constants(double E1, double nu1, double E2, double nu2, const ContactParams& c) {
   hm::Pair p;
   p.E_star = hm::effective_modulus(E1, nu1, E2, nu2);
@@ -163,19 +181,8 @@ void Engine::setup_bonds(const Assembly& a) {
     frame_x_[b] = frame.x;
     frame_y_[b] = frame.y;
   }
-  // Per-particle bond lists (CSR), in bond order: the fixed summation order of the gather.
-  bond_adj_start_.assign(n + 1, 0);
-  for (std::size_t b = 0; b < m; ++b) {
-    ++bond_adj_start_[ba_[b] + 1];
-    ++bond_adj_start_[bb_[b] + 1];
-  }
-  std::partial_sum(bond_adj_start_.begin(), bond_adj_start_.end(), bond_adj_start_.begin());
-  bond_adj_.resize(2 * m);
-  std::vector<std::uint32_t> fill(bond_adj_start_.begin(), bond_adj_start_.end() - 1);
-  for (std::uint32_t b = 0; b < m; ++b) {
-    bond_adj_[fill[ba_[b]]++] = 2 * b;
-    bond_adj_[fill[bb_[b]]++] = 2 * b + 1;
-  }
+  // Per-particle bond lists, in bond order: the fixed summation order of the gather.
+  build_adjacency(n, ba_, bb_, bond_adj_start_, bond_adj_);
 }
 
 void Engine::compute_time_step() {
@@ -297,18 +304,7 @@ void Engine::rebuild_contact_adjacency() {
   cf_.assign(c, Vec3::Zero());
   cti_.assign(c, Vec3::Zero());
   ctj_.assign(c, Vec3::Zero());
-  c_adj_start_.assign(n + 1, 0);
-  for (std::size_t k = 0; k < c; ++k) {
-    ++c_adj_start_[ci_[k] + 1];
-    ++c_adj_start_[cj_[k] + 1];
-  }
-  std::partial_sum(c_adj_start_.begin(), c_adj_start_.end(), c_adj_start_.begin());
-  c_adj_.resize(2 * c);
-  std::vector<std::uint32_t> fill(c_adj_start_.begin(), c_adj_start_.end() - 1);
-  for (std::uint32_t k = 0; k < c; ++k) {
-    c_adj_[fill[ci_[k]]++] = 2 * k;
-    c_adj_[fill[cj_[k]]++] = 2 * k + 1;
-  }
+  build_adjacency(n, ci_, cj_, c_adj_start_, c_adj_);
 }
 
 void Engine::rebuild_plate_list() {

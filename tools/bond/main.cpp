@@ -10,14 +10,6 @@
 #include "io/hdf5.hpp"
 #include "io/provenance.hpp"
 
-namespace {
-std::string format_number(const char* format, double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, format, x);
-  return buf;
-}
-}  // namespace
-
 int main(int argc, char** argv) {
   using namespace dembreak;
   cli::Tool tool("bond", "Bond every pair of spheres closer than eta (rA + rB); bond radius lambda min(rA, rB)");

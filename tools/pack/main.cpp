@@ -13,14 +13,6 @@
 #include "io/provenance.hpp"
 #include "pack/pack.hpp"
 
-namespace {
-std::string format_number(const char* format, double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, format, x);
-  return buf;
-}
-}  // namespace
-
 int main(int argc, char** argv) {
   using namespace dembreak;
   cli::Tool tool("pack", "Random dense packing of spheres in the assembly sphere to the scene's solid fraction");

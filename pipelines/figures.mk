@@ -5,7 +5,7 @@
 .PHONY: dag-figures
 FIGURE_NAMES := fig05_failure_modes fig13_damage_ratio fig17_size_distribution fig18_breakage_ratio \
                 fig19_damage_vs_breakage
-FIGURES := $(foreach f,$(FIGURE_NAMES),$(FIG)/$(f).png $(FIG)/$(f).svg) $(FIG)/fig20_master_curve.png
+FIGURES := $(foreach f,$(FIGURE_NAMES),$(FIG)/$(f).png $(FIG)/$(f).svg) $(FIG)/fig20_master_curve.png $(FIG)/fig20_master_curve.svg
 
 dag-figures: $(FIGURES)
 

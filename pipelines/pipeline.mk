@@ -87,9 +87,10 @@ $(RESULTS)/v%/psd.json: $(SCENE_FILE) $(RESULTS)/v%/impact.h5 $(RESULTS)/v%/frag
 	@$(TIMED) $@ $(LAUNCH) $(BIN)/size-distribution $(@D)/impact.h5 $(@D)/fragments.h5 $(@D)/sizes.h5 -o $@
 
 # --- the sweep: the master curve (Eq. 26 on v_eq of Eq. 25) and its figure (paper Fig. 20) ---
-$(RESULTS)/master-curve.json $(FIG)/fig20_master_curve.png &: $(SCENE_FILE) $(PSDS) $(BIN)/fit-master-curve | $(FIG)
+$(RESULTS)/master-curve.json $(FIG)/fig20_master_curve.png $(FIG)/fig20_master_curve.svg &: $(SCENE_FILE) $(PSDS) \
+                                                        $(BIN)/fit-master-curve | $(FIG)
 	@$(TIMED) $(RESULTS)/master-curve.json $(LAUNCH) $(BIN)/fit-master-curve $(PSDS) \
-	  -o $(RESULTS)/master-curve.json --plot $(FIG)/fig20_master_curve.png
+	  -o $(RESULTS)/master-curve.json --plot $(FIG)/fig20_master_curve.png --plot $(FIG)/fig20_master_curve.svg
 
 include $(PIPE)/figures.mk
 include $(PIPE)/report.mk

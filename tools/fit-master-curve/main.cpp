@@ -3,7 +3,9 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <optional>
+#include <vector>
 
 #include "cli/tool.hpp"
 #include "fit/master_curve_json.hpp"
@@ -22,7 +24,7 @@ int main(int argc, char** argv) {
   tool.add_output_option("master-curve.json to write");
   std::optional<double> size, impact_number, fixed_psi;
   bool joint = false;
-  std::string plot;
+  std::vector<std::string> plots;
   fit::SolverOptions solver;
   auto& app = tool.app();
   app.add_option("--size", size, "Particle size x of Eq. 26 in m (default: particle_size of the inputs, which must agree)")
@@ -31,8 +33,12 @@ int main(int argc, char** argv) {
       ->type_name("K");
   app.add_option("--fix-psi", fixed_psi, "Use this psi instead of fitting it on the oblique cases")->type_name("PSI");
   app.add_flag("--joint", joint, "Also fit f_Mat, W_min and psi together on all cases (reported as 'joint')");
-  app.add_option("--plot", plot, "Also draw breakage ratio vs v_eq with the fitted curve (paper Fig. 20) with gnuplot")
-      ->type_name("FILE.png");
+  app.add_option("--plot", plots,
+                 "Also draw breakage ratio vs v_eq with the fitted curve (paper Fig. 20) with gnuplot; PNG, or SVG "
+                 "when FILE ends in .svg (repeatable)")
+      ->type_name("FILE.png|FILE.svg")
+      ->take_all()
+      ->allow_extra_args(false);
   app.add_option("--max-iterations", solver.max_iterations, "Iteration limit of each least-squares fit")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
@@ -46,13 +52,15 @@ int main(int argc, char** argv) {
     prov.parameters["inputs"] = inputs;
     const auto doc = fit::master_curve_json(result, in.cases, prov);
 
-    std::optional<AtomicFile> png;  // the figure and the JSON appear only when both succeeded
-    if (!plot.empty()) {
-      png.emplace(plot);
-      fit::run_gnuplot(fit::master_curve_plot_script(result, in.cases, png->temp_path()));
+    std::vector<std::unique_ptr<AtomicFile>> figures;  // figures and JSON appear only when all succeeded
+    for (const auto& plot : plots) {
+      figures.push_back(std::make_unique<AtomicFile>(plot));
+      const bool svg = plot.size() >= 4 && plot.compare(plot.size() - 4, 4, ".svg") == 0;
+      fit::run_gnuplot(std::string("fmt = '") + (svg ? "svg" : "png") + "'\n" +
+                       fit::master_curve_plot_script(result, in.cases, figures.back()->temp_path()));
     }
     write_text_atomic(tool.output(), doc.dump(2) + "\n");  // NaN/inf (undetermined) are written as null
-    if (png) png->commit();
+    for (auto& f : figures) f->commit();
 
     for (const auto& w : result.warnings) std::cerr << tool.name() << ": warning: " << w << "\n";
     char line[256];

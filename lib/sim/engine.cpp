@@ -42,6 +42,24 @@ double spring_loss(double s_old, const Vec3& xi_old, double s_new, const Vec3& x
          0.5 * s_new * xi_new.squaredNorm();
 }
 
+/// One step of a contact's tangential spring, shared by pair and plate contacts: ξ_t += Δs (the
+/// slip over the step, at mid-step velocities), the Hertz–Mindlin tangential force with damping at
+/// the predicted slip velocity `vs` and the Coulomb limit (ξ_t reset), and the bookkeeping: the
+/// spring's loss, the damping power and the spring energy. Returns the tangential force on the
+/// second body; `st_prev` carries S_t from step to step.
+inline Vec3 tangential_step(const hm::Pair& p, double overlap, double normal_total, const Vec3& ds, const Vec3& vs,
+                            Vec3& xi, double& st_prev, double& loss, double& power, double& energy) {
+  const double st = hm::tangential_stiffness(p, overlap);
+  const Vec3 xi_old = xi;
+  xi += ds;
+  const hm::Tangential T = hm::tangential_force(p, st, xi, vs, normal_total);
+  loss += spring_loss(st_prev, xi_old, st, xi, ds);
+  st_prev = st;
+  power -= T.damping.dot(vs);
+  energy += 0.5 * st * xi.squaredNorm();
+  return T.force;
+}
+
 /// Per-particle lists (CSR) of the pairs (first[k], second[k]) a particle belongs to, in pair
 /// order: entry 2k for the first particle, 2k + 1 for the second.
 void build_adjacency(std::size_t n, const std::vector<std::uint32_t>& first, const std::vector<std::uint32_t>& second,
@@ -438,22 +456,15 @@ void Engine::contact_kernel(double increment_dt) {
       xi -= xi.dot(n) * n;
       const double mag_new = xi.norm();
       if (mag_new > 0) xi *= mag / mag_new;
-      const double st = hm::tangential_stiffness(p, overlap);
       auto slip = [&](const Vec3& a, const Vec3& b, const Vec3& oa, const Vec3& ob) {
         const Vec3 rel = b - a;
         return Vec3(rel - rel.dot(n) * n - (li * oa + lj * ob).cross(n));
       };
-      const Vec3 xi_old = xi, ds = increment_dt * slip(v_[i], v_[j], w_[i], w_[j]);
-      xi += ds;  // ξ_t += v_s Δt at mid-step
-      const Vec3 vs = slip(vi, vj, wi, wj);
-      const hm::Tangential T = hm::tangential_force(p, st, xi, vs, N.total);
-      loss += spring_loss(st_prev_[k], xi_old, st, xi, ds);
-      st_prev_[k] = st;
-      power -= T.damping.dot(vs);
-      energy += 0.5 * st * xi.squaredNorm();
-      force += T.force;
-      ti = -li * n.cross(T.force);
-      tj = -lj * n.cross(T.force);
+      const Vec3 ft = tangential_step(p, overlap, N.total, increment_dt * slip(v_[i], v_[j], w_[i], w_[j]),
+                                      slip(vi, vj, wi, wj), xi, st_prev_[k], loss, power, energy);
+      force += ft;
+      ti = -li * n.cross(ft);
+      tj = -lj * n.cross(ft);
     }
     if constexpr (Rolling) {
       const Vec3 ri = hm::rolling_torque(p.rolling_friction, N.total, li, wi, inertia_[i], dt);
@@ -498,21 +509,14 @@ void Engine::plate_contact(std::size_t i, double increment_dt, Vec3& f, Vec3& t)
   if constexpr (Friction) {
     Vec3& xi = plate_xi_[i];
     xi[2] = 0;  // the tangent plane of the plate is fixed
-    const double st = hm::tangential_stiffness(p, overlap);
     auto slip = [&](const Vec3& v, const Vec3& w) {
       const Vec3 rel = -v;
       return Vec3(rel - rel.dot(n) * n - (l * w).cross(n));
     };
-    const Vec3 xi_old = xi, ds = increment_dt * slip(v_[i], w_[i]);
-    xi += ds;
-    const Vec3 vs = slip(vi, wi);
-    const hm::Tangential T = hm::tangential_force(p, st, xi, vs, N.total);
-    loss += spring_loss(plate_st_prev_[i], xi_old, st, xi, ds);
-    plate_st_prev_[i] = st;
-    power -= T.damping.dot(vs);
-    energy += 0.5 * st * xi.squaredNorm();
-    force += T.force;
-    t -= l * n.cross(T.force);
+    const Vec3 ft = tangential_step(p, overlap, N.total, increment_dt * slip(v_[i], w_[i]), slip(vi, wi), xi,
+                                    plate_st_prev_[i], loss, power, energy);
+    force += ft;
+    t -= l * n.cross(ft);
   }
   if constexpr (Rolling) {
     const Vec3 rt = hm::rolling_torque(p.rolling_friction, N.total, l, wi, inertia_[i], dt_);

@@ -677,7 +677,7 @@ void Engine::run(const ProgressFn& progress, const std::function<void(const Snap
     if (progress && step_ % 500 == 0) {
       const std::int64_t total_broken = broken_[1] + broken_[2] + broken_[3];
       progress(static_cast<double>(step_) / static_cast<double>(steps_planned_),
-               "t = " + num(time_) + " s, step " + thousands(step_) + "/" + thousands(steps_planned_) + ", broken " +
+               "t = " + format_number("%.4g", time_) + " s, step " + thousands(step_) + "/" + thousands(steps_planned_) + ", broken " +
                    thousands(total_broken));
     }
   }

@@ -1,6 +1,7 @@
-// One sphere on the plate against Hertz theory, EDEM's restitution, an independent ODE solution
-// (GSL odeiv2, rk8pd at 1e-10) and rigid-body impulse theory for sliding oblique impacts
-// (issue 3, verification items 3, 4, 5 and 7).
+// One sphere on the plate against Hertz theory, EDEM's restitution, independent ODE solutions
+// (GSL odeiv2, rk8pd: the normal contact, and the Mindlin spring with its Coulomb limit for oblique
+// impacts in the sliding and sticking regimes) and rigid-body impulse theory (issue 3,
+// verification items 3, 4, 5 and 7).
 #include <gtest/gtest.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
@@ -11,6 +12,7 @@
 
 #include "physics/hertz_mindlin.hpp"
 #include "sim/engine.hpp"
+#include "support/mindlin_ode.hpp"
 #include "support/test_scene.hpp"
 
 using namespace dembreak;
@@ -189,4 +191,60 @@ TEST(SingleSphere, SecondOrderConvergenceInTheTimeStep) {
   std::cout << "rebound error at xi 0.2, 0.1, 0.05: " << err1 << " " << err2 << " " << err4 << " m/s\n";
   EXPECT_GT(err1 / err2, 3.0) << err1 << " " << err2;
   EXPECT_GT(err2 / err4, 3.0) << err2 << " " << err4;
+}
+
+namespace {
+/// The sphere–plate pair of the paper's scene, from the moduli directly (not via lib/physics).
+test::MindlinImpact paper_sphere_on_plate(double mu) {
+  const double nu = 0.25, E1 = 70e9, E2 = 200e9;
+  const double E_star = 1 / ((1 - nu * nu) / E1 + (1 - nu * nu) / E2);
+  const double G_star = 1 / (2 * (2 - nu) * (1 + nu) / E1 + 2 * (2 - nu) * (1 + nu) / E2);
+  return {r, mass, 0.4 * mass * r * r, E_star, G_star, mu};
+}
+}  // namespace
+
+TEST(SingleSphere, MindlinOdeReferenceReproducesImpulseTheoryWhenSliding) {
+  // Check of the reference itself: in gross sliding with e = 1 the tangential impulse is exactly
+  // μ · 2 m v_n, whatever the lever.
+  const double v = 10, mu = 0.35, th = 15 * std::numbers::pi / 180, vn = v * std::sin(th), vt = v * std::cos(th);
+  const test::ReboundState ode = test::mindlin_rebound(paper_sphere_on_plate(mu), vn, vt);
+  EXPECT_TRUE(ode.started_sliding);
+  EXPECT_EQ(ode.switches, 0);
+  EXPECT_NEAR(ode.u, vt - 2 * mu * vn, 1e-8 * v);
+  EXPECT_NEAR(ode.normal_velocity, vn, 1e-8 * v);
+}
+
+TEST(SingleSphere, ObliqueImpactsAgainstTheMindlinOde) {
+  // Sliding, slide-then-stick and stick-then-slip regimes (Maw, Barber & Fawcett 1976): with
+  // μ = 0.35, e = 1 and ν = 0.25 the sphere slides from first touch below θ = atan(6G*/(μE*)) =
+  // 74.8° and slides throughout below atan(1/(3.5 μ (1 + e))) = 22.2°. Errors are measured in the
+  // scale of the tangential velocity change, min(μ (1 + e) v_n, v_t) (the Coulomb bound, or v_t
+  // near normal incidence, where the spin is only ≈ 1 % of v_t/r). Velocity Verlet is second order, but the projection onto
+  // the Coulomb limit is first order at each stick/slip switch, so the bound is O(Δt / t_c) =
+  // 1/72 of the scale at ξ = 0.05; the tolerance is a third of that, 0.5 % (measured: ≤ 0.10 %),
+  // and two halvings of ξ must cut the error by ≥ 2 (first order gives 4; measured 4.8–27).
+  const double v = 10, mu = 0.35;
+  for (double angle : {20.0, 30.0, 45.0, 60.0, 70.0, 75.0, 80.0, 85.0, 89.0}) {
+    const double th = angle * std::numbers::pi / 180, vn = v * std::sin(th), vt = v * std::cos(th);
+    const test::ReboundState ode = test::mindlin_rebound(paper_sphere_on_plate(mu), vn, vt);
+    EXPECT_EQ(ode.started_sliding, angle < 74.8) << angle;
+    EXPECT_EQ(ode.switches == 0, angle < 22.2) << angle;
+    const double scale = std::min(mu * 2 * vn, vt);
+    double error[2] = {0, 0};
+    int k = 0;
+    for (double xi : {0.05, 0.0125}) {
+      const Impact i = drop(v, angle, 1.0, mu, xi);
+      const double eu = std::abs(i.v_out[0] - ode.u) / scale, ew = std::abs(i.w_out[1] - ode.omega) * r / scale;
+      std::cout << angle << " deg, xi " << xi << ": reference v_t'/v_t " << ode.u / vt << ", r w'/v_t "
+                << ode.omega * r / vt << ", " << ode.switches << " switches; error/scale v_t' " << eu << ", r w' "
+                << ew << "\n";
+      EXPECT_LT(eu, 0.005) << angle << " deg, xi " << xi;
+      EXPECT_LT(ew, 0.005) << angle << " deg, xi " << xi;
+      error[k++] = std::max(eu, ew);
+    }
+    // Pure sliding has no switch: the engine is exact to round-off there (< 1e-5), nothing to converge.
+    if (error[0] > 1e-5) {
+      EXPECT_GT(error[0] / error[1], 2.0) << angle;
+    }
+  }
 }

@@ -37,6 +37,15 @@ namespace {
 /// change of ½ S_t |ξ_t|². It is the Coulomb slip loss plus the change of ½ S_t ξ_t² caused by δ
 /// changing at fixed ξ_t (DESIGN §4), booked so that the balance is second order in Δt (booking
 /// them separately, ½ S (|ξ_before|² − |ξ_after|²) and −½ ΔS |ξ_old|², leaves O(Δt) errors).
+/// What to tell a user whose run went unstable at time-step factor ξ. The stable limit measured
+/// on the shipped scenes lies between 0.5 and 0.7 (docs/speed-accuracy.md); ≤ 0.3 keeps the energy
+/// error below 0.5 %.
+std::string time_step_advice(double xi) {
+  return "time-step factor " + num(xi) +
+         (xi > 0.3 ? " is above the stable range (limit 0.5-0.7 on the shipped scenes); try <= 0.3"
+                   : " should be stable: check the scene's stiffnesses and the assembly, or try a smaller one");
+}
+
 double spring_loss(double s_old, const Vec3& xi_old, double s_new, const Vec3& xi_new, const Vec3& ds) {
   return 0.5 * (s_old * xi_old + s_new * xi_new).dot(ds) + 0.5 * s_old * xi_old.squaredNorm() -
          0.5 * s_new * xi_new.squaredNorm();
@@ -598,10 +607,7 @@ void Engine::compute_forces(double increment_dt, bool kick) {
 void Engine::check_finite() const {
   if (!nonfinite_) return;
   throw RunError("step " + std::to_string(step_) + " (t = " + num(time_) +
-                 " s): a position, velocity or force is not finite; time-step factor " +
-                 num(scene_.numerics.time_step_factor) +
-                 (scene_.numerics.time_step_factor > 0.2 ? " is above the stable range; try <= 0.2"
-                                                          : " should be stable: check the scene's stiffnesses and the assembly"));
+                 " s): a position, velocity or force is not finite; " + time_step_advice(scene_.numerics.time_step_factor));
 }
 
 void Engine::sample(bool check) {
@@ -639,12 +645,10 @@ void Engine::sample(bool check) {
   const double error = std::abs(e.total - energy_.front().total) / scale;
   max_energy_error_ = std::max(max_energy_error_, error);
   if (check && error > scene_.numerics.energy_tolerance) {
-    const double xi = scene_.numerics.time_step_factor;
     throw RunError("step " + std::to_string(step_) + " (t = " + num(time_) + " s): energy balance error " +
                    num(error) + " exceeds numerics.energy_tolerance " + num(scene_.numerics.energy_tolerance) +
                    " (E_total " + num(e.total) + " J vs " + num(energy_.front().total) + " J at t = 0); " +
-                   (xi > 0.2 ? "time-step factor " + num(xi) + " is above the stable range; try <= 0.2"
-                             : "time-step factor " + num(xi) + " should be stable: try a smaller one or check the scene"));
+                   time_step_advice(scene_.numerics.time_step_factor));
   }
 }
 

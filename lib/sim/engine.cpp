@@ -17,19 +17,6 @@ namespace dembreak {
 using ebpm::Dof12;
 using ebpm::FailureMode;
 
-std::string PhysicsTerms::explain() const {
-  auto on = [](bool b) { return b ? "on " : "off"; };
-  std::string s;
-  s += std::string("  bonds (EBPM, Eqs 4-13)            ") + on(bonds) + (bonds ? "" : "  (no /bonds in the assembly)") + "\n";
-  s += std::string("  bond strength scatter             ") + on(strength_scatter) + "  (bond.strength_cov)\n";
-  s += std::string("  plate (Hertz-Mindlin, z = 0)      ") + on(plate) + (plate ? "" : "  (scene plate: null)") + "\n";
-  s += std::string("  particle-particle friction        ") + on(pp_friction) + "  (contact.particle_particle.static_friction)\n";
-  s += std::string("  particle-particle rolling         ") + on(pp_rolling) + "  (contact.particle_particle.rolling_friction)\n";
-  s += std::string("  particle-plate friction           ") + on(pw_friction) + "  (contact.particle_plate.static_friction)\n";
-  s += std::string("  particle-plate rolling            ") + on(pw_rolling) + "  (contact.particle_plate.rolling_friction)\n";
-  s += std::string("  gravity                           ") + on(gravity) + "  (impact.gravity)\n";
-  return s;
-}
 
 namespace {
 /// Energy the tangential spring loses over a step: the trapezoidal work of the spring force on
@@ -685,6 +672,36 @@ void Engine::run(const ProgressFn& progress, const std::function<void(const Snap
                    thousands(total_broken));
     }
   }
+}
+
+std::string Engine::explain() const {
+  auto line = [](const char* term, bool on, const std::string& why) {
+    std::string s = std::string("  ") + term;
+    s.resize(36, ' ');
+    return s + (on ? "on   " : "off  ") + why + "\n";
+  };
+  auto key = [](const char* name, double value) { return std::string(name) + " = " + num(value); };
+  const Scene& sc = scene_;
+  const Vec3& g = sc.impact.gravity;
+  std::string out;
+  out += line("bonds (EBPM, Eqs 4-13)", terms_.bonds, thousands(static_cast<std::int64_t>(ba_.size())) + " bonds in the assembly");
+  out += line("bond strength scatter", terms_.strength_scatter, key("bond.strength_cov", sc.bond.strength_cov));
+  out += line("plate (Hertz-Mindlin, z = 0)", terms_.plate, terms_.plate ? "scene plate: an object" : "scene plate: null");
+  out += line("particle-particle friction", terms_.pp_friction,
+              key("contact.particle_particle.static_friction", sc.particle_particle.static_friction));
+  out += line("particle-particle rolling", terms_.pp_rolling,
+              key("contact.particle_particle.rolling_friction", sc.particle_particle.rolling_friction));
+  out += line("particle-plate friction", terms_.pw_friction,
+              key("contact.particle_plate.static_friction", sc.particle_plate.static_friction));
+  out += line("particle-plate rolling", terms_.pw_rolling,
+              key("contact.particle_plate.rolling_friction", sc.particle_plate.rolling_friction));
+  out += line("gravity", terms_.gravity, "impact.gravity = (" + num(g[0]) + ", " + num(g[1]) + ", " + num(g[2]) + ") m/s^2");
+  out += "  Friction and rolling friction have one kernel per combination, chosen once per step, so an off\n"
+         "  term costs nothing there; gravity off adds a zero (one multiply-add per particle). Always: intact\n"
+         "  bonded pairs are not in the contact list; plate contacts only for particles within the Verlet\n"
+         "  skin of z = 0; energies sampled every numerics.energy_interval = " +
+         num(sc.numerics.energy_interval) + " s.\n";
+  return out;
 }
 
 }  // namespace dembreak

@@ -56,7 +56,6 @@ struct PhysicsTerms {
   bool plate = false, gravity = false, bonds = false;
   bool pp_friction = false, pp_rolling = false, pw_friction = false, pw_rolling = false;
   bool strength_scatter = false;
-  std::string explain() const;
 };
 
 /// The state of the run handed to a snapshot writer.
@@ -89,6 +88,8 @@ class Engine {
   std::int64_t steps_planned() const { return steps_planned_; }
   double time() const { return time_; }
   const PhysicsTerms& terms() const { return terms_; }
+  /// Which physics terms the scene switches on, with the scene key and value that decide each.
+  std::string explain() const;
 
   // Results.
   const Vec3Array& position() const { return x_; }

@@ -31,7 +31,7 @@ void write_impact(const std::string& path, const Engine& e, const ImpactSetup& s
   out.attr("steps", e.steps());
   out.attr("max_energy_error", e.max_energy_error());
   out.attr("neighbor_rebuilds", e.neighbor_rebuilds());
-  out.attr("physics_terms", e.terms().explain());
+  out.attr("physics_terms", e.explain());
 
   out.write_vec3("/particles/position", e.position());
   out.write_f64("/particles/radius", e.radius());

@@ -120,6 +120,15 @@ for n in names:
     assert np.array_equal(a[n][:], b[n][:], equal_nan=True), n
 PYEOF
 
+# --explain names each term with the scene key and value that switch it.
+"$TOOL" "$SCENE" "$WORK/pair.h5" --velocity 10 --angle 60 --end-time 1e-7 --explain -o "$WORK/explain.h5" \
+  --set contact.particle_particle.rolling_friction=0 >"$WORK/stdout" 2>"$WORK/stderr" || fail "--explain run"
+grep -qE '^  particle-particle rolling +off +contact.particle_particle.rolling_friction = 0$' "$WORK/stderr" ||
+  fail "--explain: rolling off: $(cat "$WORK/stderr")"
+grep -qE '^  particle-plate friction +on +contact.particle_plate.static_friction = 0.35$' "$WORK/stderr" ||
+  fail "--explain: plate friction on: $(cat "$WORK/stderr")"
+grep -qE '^  bonds \(EBPM, Eqs 4-13\) +on +1 bonds in the assembly$' "$WORK/stderr" || fail "--explain: bonds"
+
 # Velocity 0 is allowed when the file carries velocities.
 "$TOOL" "$SCENE" "$WORK/moving.h5" --velocity 0 --angle 90 --end-time 1e-5 -o "$WORK/m.h5" >/dev/null 2>&1 ||
   fail "--velocity 0 with /particles/velocity"

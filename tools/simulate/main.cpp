@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
                        " carries /particles/velocity or /particles/angular_velocity");
 
     Engine engine(scene, assembly, setup);
-    if (explain) std::cerr << "simulate: physics terms of scene " << scene.name << ":\n" << engine.terms().explain();
+    if (explain) std::cerr << "simulate: physics terms of scene " << scene.name << ":\n" << engine.explain();
     std::optional<SnapshotWriter> snapshots;
     if (setup.snapshots > 0) snapshots.emplace(tool.output());
     {

@@ -593,7 +593,7 @@ void Engine::compute_forces(double increment_dt, bool kick) {
 
 void Engine::check_finite() const {
   if (!nonfinite_) return;
-  throw RunError("step " + std::to_string(step_) + " (t = " + num(time_) +
+  throw RunError("step " + std::to_string(step_) + " (t = " + format_number("%.4g", time_) +
                  " s): a position, velocity or force is not finite; " + time_step_advice(scene_.numerics.time_step_factor));
 }
 
@@ -632,9 +632,9 @@ void Engine::sample(bool check) {
   const double error = std::abs(e.total - energy_.front().total) / scale;
   max_energy_error_ = std::max(max_energy_error_, error);
   if (check && error > scene_.numerics.energy_tolerance) {
-    throw RunError("step " + std::to_string(step_) + " (t = " + num(time_) + " s): energy balance error " +
-                   num(error) + " exceeds numerics.energy_tolerance " + num(scene_.numerics.energy_tolerance) +
-                   " (E_total " + num(e.total) + " J vs " + num(energy_.front().total) + " J at t = 0); " +
+    throw RunError("step " + std::to_string(step_) + " (t = " + format_number("%.4g", time_) + " s): energy balance error " +
+                   format_number("%.3g", error) + " exceeds numerics.energy_tolerance " + num(scene_.numerics.energy_tolerance) +
+                   " (E_total " + format_number("%.4g", e.total) + " J vs " + format_number("%.4g", energy_.front().total) + " J at t = 0); " +
                    time_step_advice(scene_.numerics.time_step_factor));
   }
 }

@@ -216,7 +216,7 @@ KNOB_LAYERS = {
     "resolution R/r": [
         "using (strcol(1) eq 'resolution R/r' && strcol(4) eq '{a}' ? $17 : 1/0):12 "
         "with points pt 5 ps 1.0 lc rgb '#d95f02' title 'R/r̄ (seeds)'",
-        "using (strcol(1) eq 'resolution R/r' && strcol(4) eq '{a}' && strcol(3) eq '1' ? $17 : 1/0):12:2 "
+        "using (strcol(1) eq 'resolution R/r' && strcol(4) eq '{a}' && strcol(3) eq '{seed}' ? $17 : 1/0):12:2 "
         "with labels offset 0,-1 font \",10\" tc rgb '#d95f02' notitle"],
     "switch": [
         "using (strcol(1) eq 'switch' && strcol(4) eq '{a}' ? $17 : 1/0):12 "
@@ -227,10 +227,18 @@ KNOB_LAYERS = {
 
 
 def gnuplot_panels(ok_rows, csv_path):
+    """Panels of the rows gnuplot can place (finite CPU time > 0 on the log axis), one per angle;
+    the resolution labels name the lowest seed present, not a literal one."""
+    def placed(r):
+        return isinstance(r["cpu_s"], float) and math.isfinite(r["cpu_s"]) and r["cpu_s"] > 0
+    rows = [r for r in ok_rows if placed(r)]
     panels = []
-    for a in sorted({f"{r['angle_deg']:g}" for r in ok_rows}, key=float):
-        here = {r["knob"] for r in ok_rows if f"{r['angle_deg']:g}" == a}
-        layers = [layer.format(a=a) for knob, pair in KNOB_LAYERS.items() if knob in here for layer in pair]
+    for a in sorted({f"{r['angle_deg']:g}" for r in rows}, key=float):
+        at = [r for r in rows if f"{r['angle_deg']:g}" == a]
+        here = {r["knob"] for r in at}
+        seeds = sorted((r["seed"] for r in at if r["knob"] == "resolution R/r"), key=int)
+        layers = [layer.format(a=a, seed=seeds[0] if seeds else "1")
+                  for knob, pair in KNOB_LAYERS.items() if knob in here for layer in pair]
         if layers:
             panels.append(f"set title 'θ = {a}°'\nplot '{csv_path}' " + ", \\\n     '' ".join(layers))
     return panels

@@ -19,20 +19,21 @@ using ebpm::FailureMode;
 
 
 namespace {
+/// What to tell a user whose run went unstable at time-step factor ξ. The stable limit measured
+/// on the shipped scenes lies between 0.5 and 1 (demo, paper-80mm; 0.69 on a 27-sphere test
+/// cluster: docs/speed-accuracy.md); ξ ≤ 0.3 keeps the energy error below 0.5 %.
+std::string time_step_advice(double xi) {
+  const std::string f = "time-step factor " + num(xi);
+  if (xi >= 0.5) return f + " is at or above the measured stable limit (0.5-1 on the shipped scenes); try <= 0.3";
+  if (xi > 0.3) return f + " is near the measured stable limit (0.5-1 on the shipped scenes); try <= 0.3";
+  return f + " should be stable: check the scene's stiffnesses and the assembly, or try a smaller one";
+}
+
 /// Energy the tangential spring loses over a step: the trapezoidal work of the spring force on
 /// the bodies, ½(S_old ξ_old + S_new ξ_new)·Δs (what velocity Verlet does with it), minus the
 /// change of ½ S_t |ξ_t|². It is the Coulomb slip loss plus the change of ½ S_t ξ_t² caused by δ
 /// changing at fixed ξ_t (DESIGN §4), booked so that the balance is second order in Δt (booking
 /// them separately, ½ S (|ξ_before|² − |ξ_after|²) and −½ ΔS |ξ_old|², leaves O(Δt) errors).
-/// What to tell a user whose run went unstable at time-step factor ξ. The stable limit measured
-/// on the shipped scenes lies between 0.5 and 0.7 (docs/speed-accuracy.md); ≤ 0.3 keeps the energy
-/// error below 0.5 %.
-std::string time_step_advice(double xi) {
-  return "time-step factor " + num(xi) +
-         (xi > 0.3 ? " is above the stable range (limit 0.5-0.7 on the shipped scenes); try <= 0.3"
-                   : " should be stable: check the scene's stiffnesses and the assembly, or try a smaller one");
-}
-
 double spring_loss(double s_old, const Vec3& xi_old, double s_new, const Vec3& xi_new, const Vec3& ds) {
   return 0.5 * (s_old * xi_old + s_new * xi_new).dot(ds) + 0.5 * s_old * xi_old.squaredNorm() -
          0.5 * s_new * xi_new.squaredNorm();
@@ -633,7 +634,7 @@ void Engine::sample(bool check) {
   max_energy_error_ = std::max(max_energy_error_, error);
   if (check && error > scene_.numerics.energy_tolerance) {
     throw RunError("step " + std::to_string(step_) + " (t = " + format_number("%.4g", time_) + " s): energy balance error " +
-                   format_number("%.3g", error) + " exceeds numerics.energy_tolerance " + num(scene_.numerics.energy_tolerance) +
+                   format_number("%.4g", error) + " exceeds numerics.energy_tolerance " + num(scene_.numerics.energy_tolerance) +
                    " (E_total " + format_number("%.4g", e.total) + " J vs " + format_number("%.4g", energy_.front().total) + " J at t = 0); " +
                    time_step_advice(scene_.numerics.time_step_factor));
   }
@@ -685,16 +686,19 @@ std::string Engine::explain() const {
   const Vec3& g = sc.impact.gravity;
   std::string out;
   out += line("bonds (EBPM, Eqs 4-13)", terms_.bonds, thousands(static_cast<std::int64_t>(ba_.size())) + " bonds in the assembly");
-  out += line("bond strength scatter", terms_.strength_scatter, key("bond.strength_cov", sc.bond.strength_cov));
+  out += line("bond strength scatter", terms_.strength_scatter,
+              terms_.bonds ? key("bond.strength_cov", sc.bond.strength_cov) : "no bonds");
   out += line("plate (Hertz-Mindlin, z = 0)", terms_.plate, terms_.plate ? "scene plate: an object" : "scene plate: null");
   out += line("particle-particle friction", terms_.pp_friction,
               key("contact.particle_particle.static_friction", sc.particle_particle.static_friction));
   out += line("particle-particle rolling", terms_.pp_rolling,
               key("contact.particle_particle.rolling_friction", sc.particle_particle.rolling_friction));
   out += line("particle-plate friction", terms_.pw_friction,
-              key("contact.particle_plate.static_friction", sc.particle_plate.static_friction));
+              terms_.plate ? key("contact.particle_plate.static_friction", sc.particle_plate.static_friction)
+                           : "no plate");
   out += line("particle-plate rolling", terms_.pw_rolling,
-              key("contact.particle_plate.rolling_friction", sc.particle_plate.rolling_friction));
+              terms_.plate ? key("contact.particle_plate.rolling_friction", sc.particle_plate.rolling_friction)
+                           : "no plate");
   out += line("gravity", terms_.gravity, "impact.gravity = (" + num(g[0]) + ", " + num(g[1]) + ", " + num(g[2]) + ") m/s^2");
   out += "  Friction and rolling friction have one kernel per combination, chosen once per step, so an off\n"
          "  term costs nothing there; gravity off adds a zero (one multiply-add per particle). Always: intact\n"

@@ -17,6 +17,7 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -58,32 +59,46 @@ inline int rhs(double, const double y[], double f[], void* params) {
 }
 }  // namespace mindlin_detail
 
-/// Integrates the contact from first touch (δ = 0, δ̇ = v_n, u = v_t, ω = 0) to separation.
-inline ReboundState mindlin_rebound(const MindlinImpact& c, double v_n, double v_t) {
+/// Integrates the contact from first touch (δ = 0, δ̇ = v_n, u = v_t, ω = 0) to separation, with
+/// `steps_per_contact` output steps per Hertz contact time (each phase switch is located by
+/// bisection inside one) and odeiv2 tolerance `tol`.
+inline ReboundState mindlin_rebound(const MindlinImpact& c, double v_n, double v_t, double steps_per_contact = 4000,
+                                    double tol = 1e-11) {
   using namespace mindlin_detail;
   const double k = xi_c_per_overlap(c);
   Params p{&c, std::abs(v_t) > k * v_n, v_t > 0 ? -1.0 : 1.0};  // slides from the start iff |s| > ξ̇_c
   ReboundState out;
   out.started_sliding = p.slip;
   gsl_odeiv2_system sys{rhs, nullptr, 5, &p};
-  gsl_odeiv2_driver* drv = gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, 1e-12, 1e-11, 1e-11);
-  // Event functions of the state: > 0 while the current phase lasts (and the contact is open).
-  auto phase_ends = [&](const double y[]) {
-    const double lever = c.r - y[0], slip = -(y[2] - lever * y[3]);
-    return p.slip ? p.sigma * slip - k * y[1]        // slip lasts while σ s > ξ̇_c
-                  : k * y[0] - std::abs(y[4]);     // stick lasts while |ξ| < ξ_c
+  gsl_odeiv2_driver* drv = gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, 1e-12, tol, tol);
+  auto integrate = [&](double& t, double t1, double y[]) {
+    if (gsl_odeiv2_driver_apply(drv, &t, t1, y) != GSL_SUCCESS) {
+      gsl_odeiv2_driver_free(drv);
+      throw std::runtime_error("mindlin_rebound: odeiv2 failed");
+    }
   };
-  // Rough contact time (Hertz, e = 1) sets the output step: 4,000 steps per contact.
+  // > 0 while the current phase lasts: slip while σ s > ξ̇_c, stick while |ξ| < ξ_c.
+  auto phase_lasts = [&](const double y[]) {
+    const double lever = c.r - y[0], slip = -(y[2] - lever * y[3]);
+    return p.slip ? p.sigma * slip - k * y[1] : k * y[0] - std::abs(y[4]);
+  };
+  // Rough contact time (Hertz, e = 1) sets the output step.
   const double d_max = std::pow(15 * c.m * v_n * v_n / (16 * c.E_star * std::sqrt(c.r)), 0.4);
-  const double h = 3.3 * d_max / v_n / 4000;
+  const double h = 3.3 * d_max / v_n / steps_per_contact;
   double t = 0, y[5] = {0, v_n, v_t, 0, 0};
-  for (int iter = 0; iter < 1000000; ++iter) {
+  bool fresh = true;  // first output step of a phase: its start sits on the switching surface (g = 0)
+  for (;;) {
+    if (t > 100 * h * steps_per_contact || out.switches > 1000) {
+      gsl_odeiv2_driver_free(drv);
+      throw std::runtime_error("mindlin_rebound: no separation, or stick/slip chattering");
+    }
     double t0 = t, y0[5];
     std::copy(y, y + 5, y0);
-    const double g0 = phase_ends(y0);
-    if (gsl_odeiv2_driver_apply(drv, &t, t + h, y) != GSL_SUCCESS) throw std::runtime_error("odeiv2 failed");
-    const bool separated = y[0] <= 0, switched = g0 > 0 && phase_ends(y) <= 0;
-    if (!separated && !switched) continue;
+    const bool monitored = fresh || phase_lasts(y0) > 0;
+    fresh = false;
+    auto event = [&](const double yy[]) { return yy[0] <= 0 || (monitored && phase_lasts(yy) <= 0); };
+    integrate(t, t + h, y);
+    if (!event(y)) continue;
     // Bisect on [t0, t] for the first event; re-integrate from (t0, y0) each time.
     double lo = t0, hi = t, y_hi[5];
     std::copy(y, y + 5, y_hi);
@@ -92,9 +107,8 @@ inline ReboundState mindlin_rebound(const MindlinImpact& c, double v_n, double v
       double tt = t0, yy[5];
       std::copy(y0, y0 + 5, yy);
       gsl_odeiv2_driver_reset(drv);
-      gsl_odeiv2_driver_apply(drv, &tt, mid, yy);
-      const bool event = yy[0] <= 0 || (g0 > 0 && phase_ends(yy) <= 0);
-      if (event) {
+      integrate(tt, mid, yy);
+      if (event(yy)) {
         hi = mid;
         std::copy(yy, yy + 5, y_hi);
       } else {
@@ -104,11 +118,12 @@ inline ReboundState mindlin_rebound(const MindlinImpact& c, double v_n, double v
     t = hi;
     std::copy(y_hi, y_hi + 5, y);
     gsl_odeiv2_driver_reset(drv);
-    if (y[0] <= 0 && t > h) break;  // separated
+    if (y[0] <= 0) break;  // separated
     // A phase switch: stick → slip keeps ξ on the limit; slip → stick starts from it.
     if (!p.slip) p.sigma = y[4] >= 0 ? 1.0 : -1.0;
     y[4] = p.sigma * k * std::max(y[0], 0.0);
     p.slip = !p.slip;
+    fresh = true;
     ++out.switches;
   }
   gsl_odeiv2_driver_free(drv);

@@ -158,7 +158,7 @@ expect 2 "output folder" "$SCENE" "$WORK/one.h5" --velocity 10 --angle 90 -o "$W
 "$TOOL" "$SCENE" "$WORK/pair.h5" --velocity 10 --angle 90 --end-time 2e-5 --set numerics.time_step_factor=2 \
   -o "$WORK/out.h5" >/dev/null 2>"$WORK/stderr"
 [ $? = 1 ] || fail "unstable run: expected exit 1"
-grep -q "time-step factor 2 is above the stable range" "$WORK/stderr" || fail "unstable message: $(cat "$WORK/stderr")"
+grep -q "time-step factor 2 is at or above the measured stable limit" "$WORK/stderr" || fail "unstable message: $(cat "$WORK/stderr")"
 [ ! -e "$WORK/out.h5" ] || fail "unstable run left output"
 
 # A run killed midway leaves no impact.h5.

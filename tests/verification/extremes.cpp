@@ -110,7 +110,7 @@ TEST(Extremes, TimeStepFactorAboveTheLimitAbortsNamingTheFactor) {
       ADD_FAILURE() << "xi = " << xi << " ran to the end; max energy error " << e.max_energy_error();
     } catch (const RunError& err) {
       const std::string what = err.what();
-      EXPECT_NE(what.find("time-step factor " + num(xi) + " is above the stable range (limit 0.5-0.7 on the shipped scenes); try <= 0.3"), std::string::npos)
+      EXPECT_NE(what.find("time-step factor " + num(xi) + " is at or above the measured stable limit (0.5-1 on the shipped scenes); try <= 0.3"), std::string::npos)
           << what;
       EXPECT_LT(e.steps(), e.steps_planned());  // it stopped early, not at the end with garbage
     }

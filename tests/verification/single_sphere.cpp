@@ -6,11 +6,11 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <numbers>
 
-#include "physics/hertz_mindlin.hpp"
 #include "sim/engine.hpp"
 #include "support/mindlin_ode.hpp"
 #include "support/test_scene.hpp"
@@ -60,55 +60,63 @@ Impact drop(double v, double angle_deg, double e, double mu, double xi = 0.05) {
   return out;
 }
 
-double e_star() { return hm::effective_modulus(70e9, 0.25, 200e9, 0.25); }
+// The sphere–plate constants from the moduli and e directly (not via lib/physics).
+double e_star() {
+  const double nu = 0.25;
+  return 1 / ((1 - nu * nu) / 70e9 + (1 - nu * nu) / 200e9);
+}
+double damping_ratio(double e) { return std::log(e) / std::sqrt(std::log(e) * std::log(e) + std::numbers::pi * std::numbers::pi); }
 
-/// The same normal contact ODE (DESIGN §4) solved by GSL: m δ'' = −F_el(δ) − c(δ) δ'.
+/// The same normal contact ODE (DESIGN §4) solved by GSL: m δ'' = −F_n, F_n = F_el(δ) + c(δ) δ',
+/// with the impulses that bound friction: J⁺ = ∫ max(F_n, 0) dt and L⁺ = ∫ (r − δ) max(F_n, 0) dt.
 struct OdeResult {
-  double duration, restitution;
+  double duration, restitution, positive_impulse, lever_impulse;
 };
 OdeResult ode_contact(double v, double e) {
   struct P {
     double k, c0;
   } p{4.0 / 3.0 * e_star() * std::sqrt(r), 0};
-  const double beta = hm::damping_ratio(e);
   // c = 2 √(5/6) |β| √(S_n m), S_n = 2 E* √(R δ)  →  c = c0 δ^{1/4}.
-  p.c0 = 2 * std::sqrt(5.0 / 6.0) * -beta * std::sqrt(2 * e_star() * std::sqrt(r) * mass);
+  p.c0 = 2 * std::sqrt(5.0 / 6.0) * -damping_ratio(e) * std::sqrt(2 * e_star() * std::sqrt(r) * mass);
   auto rhs = [](double, const double y[], double f[], void* params) -> int {
     const auto* q = static_cast<const P*>(params);
     const double d = std::max(y[0], 0.0);
+    const double fn = q->k * std::pow(d, 1.5) + q->c0 * std::pow(d, 0.25) * y[1];
     f[0] = y[1];
-    f[1] = -(q->k * std::pow(d, 1.5) + q->c0 * std::pow(d, 0.25) * y[1]) / mass;
+    f[1] = -fn / mass;
+    f[2] = std::max(fn, 0.0);
+    f[3] = (r - d) * std::max(fn, 0.0);
     return GSL_SUCCESS;
   };
-  gsl_odeiv2_system sys{rhs, nullptr, 2, &p};
+  gsl_odeiv2_system sys{rhs, nullptr, 4, &p};
   gsl_odeiv2_driver* drv = gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, 1e-12, 1e-10, 1e-10);
-  double t = 0, y[2] = {0, v};
+  double t = 0, y[4] = {0, v, 0, 0};
   const double h = 1e-9;
   // March in fixed output steps to the sign change, then bisect on the restart.
-  double y_prev[2] = {0, v};
-  double t_prev = 0;
+  double y_prev[4], t_prev = 0;
   for (;;) {
-    y_prev[0] = y[0];
-    y_prev[1] = y[1];
+    std::copy(y, y + 4, y_prev);
     t_prev = t;
-    gsl_odeiv2_driver_apply(drv, &t, t + h, y);
+    if (gsl_odeiv2_driver_apply(drv, &t, t + h, y) != GSL_SUCCESS) ADD_FAILURE() << "odeiv2 failed";
     if (y[0] <= 0 && t > 10 * h) break;
   }
   // Bisection on [t_prev, t] for δ = 0.
-  double lo = t_prev, hi = t, vout = y[1];
+  double lo = t_prev, hi = t, y_out[4];
+  std::copy(y, y + 4, y_out);
   for (int it = 0; it < 60; ++it) {
     const double mid = 0.5 * (lo + hi);
-    double tt = t_prev, yy[2] = {y_prev[0], y_prev[1]};
+    double tt = t_prev, yy[4];
+    std::copy(y_prev, y_prev + 4, yy);
     gsl_odeiv2_driver_reset(drv);
     gsl_odeiv2_driver_apply(drv, &tt, mid, yy);
     if (yy[0] > 0) lo = mid;
     else {
       hi = mid;
-      vout = yy[1];
+      std::copy(yy, yy + 4, y_out);
     }
   }
   gsl_odeiv2_driver_free(drv);
-  return {0.5 * (lo + hi), -vout / v};
+  return {0.5 * (lo + hi), -y_out[1] / v, y_out[2], y_out[3]};
 }
 }  // namespace
 
@@ -203,35 +211,57 @@ test::MindlinImpact paper_sphere_on_plate(double mu) {
 }
 }  // namespace
 
-TEST(SingleSphere, MindlinOdeReferenceReproducesImpulseTheoryWhenSliding) {
-  // Check of the reference itself: in gross sliding with e = 1 the tangential impulse is exactly
-  // μ · 2 m v_n, whatever the lever.
+TEST(SingleSphere, MindlinOdeReferenceIsExactWhenSliding) {
+  // Checks of the reference itself. In gross sliding with e = 1 the normal motion is Hertz's, the
+  // tangential impulse is μ · 2 m v_n and the spin follows in closed form from ∫ δ F_n dt =
+  // m ∫ δ̇² dt = 2 m v_n δ_max I₂, I₂ = ∫₀¹ √(1 − x^{5/2}) dx = (2/5) B(2/5, 3/2):
+  // ω' = 2 μ m v_n (r − I₂ δ_max) / I (the lever r − δ and the torque's sign).
   const double v = 10, mu = 0.35, th = 15 * std::numbers::pi / 180, vn = v * std::sin(th), vt = v * std::cos(th);
-  const test::ReboundState ode = test::mindlin_rebound(paper_sphere_on_plate(mu), vn, vt);
+  const test::MindlinImpact c = paper_sphere_on_plate(mu);
+  const test::ReboundState ode = test::mindlin_rebound(c, vn, vt);
   EXPECT_TRUE(ode.started_sliding);
   EXPECT_EQ(ode.switches, 0);
   EXPECT_NEAR(ode.u, vt - 2 * mu * vn, 1e-8 * v);
   EXPECT_NEAR(ode.normal_velocity, vn, 1e-8 * v);
+  const double d_max = std::pow(15 * mass * vn * vn / (16 * e_star() * std::sqrt(r)), 0.4);
+  const double i2 = 0.4 * std::tgamma(0.4) * std::tgamma(1.5) / std::tgamma(1.9);
+  EXPECT_NEAR(ode.omega, 2 * mu * mass * vn * (r - i2 * d_max) / c.inertia, 1e-7 * vt / r);
+  // With stick/slip switches: a 4× finer output step and a 10× tighter tolerance agree to 1e-7.
+  const double th2 = 45 * std::numbers::pi / 180;
+  const test::ReboundState a = test::mindlin_rebound(c, v * std::sin(th2), v * std::cos(th2));
+  const test::ReboundState b = test::mindlin_rebound(c, v * std::sin(th2), v * std::cos(th2), 16000, 1e-12);
+  EXPECT_EQ(a.switches, b.switches);
+  EXPECT_NEAR(a.u, b.u, 1e-7 * v);
+  EXPECT_NEAR(a.omega * r, b.omega * r, 1e-7 * v);
 }
 
 TEST(SingleSphere, ObliqueImpactsAgainstTheMindlinOde) {
-  // Sliding, slide-then-stick and stick-then-slip regimes (Maw, Barber & Fawcett 1976): with
-  // μ = 0.35, e = 1 and ν = 0.25 the sphere slides from first touch below θ = atan(6G*/(μE*)) =
-  // 74.8° and slides throughout below atan(1/(3.5 μ (1 + e))) = 22.2°. Errors are measured in the
-  // scale of the tangential velocity change, min(μ (1 + e) v_n, v_t) (the Coulomb bound, or v_t
-  // near normal incidence, where the spin is only ≈ 1 % of v_t/r). Velocity Verlet is second order, but the projection onto
-  // the Coulomb limit is first order at each stick/slip switch, so the bound is O(Δt / t_c) =
-  // 1/72 of the scale at ξ = 0.05; the tolerance is a third of that, 0.5 % (measured: ≤ 0.10 %),
-  // and two halvings of ξ must cut the error by ≥ 2 (first order gives 4; measured 4.8–27).
+  // Sliding, slide-then-stick and stick-then-slip regimes (Maw, Barber & Fawcett 1976), e = 1.
+  // With k = μ E*/(6 G*) (the Coulomb limit ξ_c = k δ of the spring) the sphere slides from first
+  // touch iff v_t > k v_n, θ < atan(1/k) = 74.8° for μ = 0.35, ν = 0.25; and it slides throughout
+  // iff σ s − k δ̇ = v_t − 3.5 μ P − k (v_n − P) stays > 0 up to rebound (P = 2 v_n):
+  // θ < atan(1/(7μ − k)) = 24.7°. 24° and 26° sit on either side of that boundary. Errors are
+  // measured in the scale of the tangential velocity change, min(μ (1 + e) v_n, v_t) (the Coulomb
+  // bound, or v_t near normal incidence). Velocity Verlet is second order, but the projection
+  // onto the Coulomb limit is first order at each switch: the error is C Δt/t_c of the scale,
+  // Δt/t_c = 1/72 at ξ = 0.05, with C ≈ 0.07 measured here (≤ 0.10 % at every angle); the
+  // tolerance 0.5 % is 5× that, and two halvings of ξ must cut the error by ≥ 2.5 (order ≥ 0.66;
+  // measured 3.0 at 26°, where the stick phase is short, to 27).
   const double v = 10, mu = 0.35;
-  for (double angle : {20.0, 30.0, 45.0, 60.0, 70.0, 75.0, 80.0, 85.0, 89.0}) {
+  const test::MindlinImpact c = paper_sphere_on_plate(mu);
+  const double k = mu * c.E_star / (6 * c.G_star);
+  const double stick_first = std::atan(1 / k) * 180 / std::numbers::pi;
+  const double slide_throughout = std::atan(1 / (7 * mu - k)) * 180 / std::numbers::pi;
+  EXPECT_NEAR(stick_first, 74.77, 0.01);
+  EXPECT_NEAR(slide_throughout, 24.66, 0.01);
+  for (double angle : {20.0, 24.0, 26.0, 30.0, 45.0, 60.0, 70.0, 75.0, 80.0, 85.0, 89.0}) {
     const double th = angle * std::numbers::pi / 180, vn = v * std::sin(th), vt = v * std::cos(th);
-    const test::ReboundState ode = test::mindlin_rebound(paper_sphere_on_plate(mu), vn, vt);
-    EXPECT_EQ(ode.started_sliding, angle < 74.8) << angle;
-    EXPECT_EQ(ode.switches == 0, angle < 22.2) << angle;
+    const test::ReboundState ode = test::mindlin_rebound(c, vn, vt);
+    EXPECT_EQ(ode.started_sliding, angle < stick_first) << angle;
+    EXPECT_EQ(ode.switches == 0, angle < slide_throughout) << angle;
     const double scale = std::min(mu * 2 * vn, vt);
     double error[2] = {0, 0};
-    int k = 0;
+    int n = 0;
     for (double xi : {0.05, 0.0125}) {
       const Impact i = drop(v, angle, 1.0, mu, xi);
       const double eu = std::abs(i.v_out[0] - ode.u) / scale, ew = std::abs(i.w_out[1] - ode.omega) * r / scale;
@@ -240,11 +270,50 @@ TEST(SingleSphere, ObliqueImpactsAgainstTheMindlinOde) {
                 << ew << "\n";
       EXPECT_LT(eu, 0.005) << angle << " deg, xi " << xi;
       EXPECT_LT(ew, 0.005) << angle << " deg, xi " << xi;
-      error[k++] = std::max(eu, ew);
+      error[n++] = std::max(eu, ew);
     }
-    // Pure sliding has no switch: the engine is exact to round-off there (< 1e-5), nothing to converge.
+    // Without a switch the engine's error is second order and already at round-off level (< 1e-5).
     if (error[0] > 1e-5) {
-      EXPECT_GT(error[0] / error[1], 2.0) << angle;
+      EXPECT_GT(error[0] / error[1], 2.5) << angle;
+    }
+  }
+}
+
+TEST(SingleSphere, DampedSlidingImpactsStayWithinTheCoulombImpulse) {
+  // e < 1: the Coulomb limit applies to the total tangential force (spring + damping) against
+  // μ max(F_n, 0), F_n the total normal force with its damping, and ξ_t is reset so that spring
+  // plus damping equals the limit (DESIGN §4). In gross sliding the tangential impulse is bounded
+  // by μ J⁺, J⁺ = ∫ max(F_n, 0) dt from the GSL solution of the damped normal contact; a cap on
+  // the spring alone would exceed it by the damping force (here 10× the limit at first touch).
+  // The bound is not reached: while δ is small the damping c_t |v_s| exceeds μ F_n, the reset
+  // leaves the spring holding ξ_t = (c_t |v_s| − μ F_n)/S_t against it, and as S_t ∝ √δ grows
+  // the spring's force S_t ξ_t outgrows the damping's (∝ S_t^{1/2}) and pulls the total below
+  // the limit. This is the model's own continuous limit (it converges in Δt, below), not a
+  // time-step error: measured deficit 2.7–3.4 % of μ J⁺ at e = 0.7 and 0.2–0.3 % at e = 0.9 for
+  // ξ → 0 (1.3 % and 0.6 % at ξ = 0.05, 10° and 15°, e = 0.7; docs/physics.md).
+  const double v = 10, mu = 0.35;
+  for (double e : {0.7, 0.9}) {
+    for (double angle : {10.0, 15.0}) {
+      const double th = angle * std::numbers::pi / 180, vn = v * std::sin(th), vt = v * std::cos(th);
+      const OdeResult ode = ode_contact(vn, e);
+      const double bound = mu * ode.positive_impulse / mass;  // the largest possible |Δv_t|
+      ASSERT_GT(vt, 3.5 * bound);  // the contact point slides until separation
+      double fraction[3];
+      int n = 0;
+      for (double xi : {0.05, 0.0125, 0.003}) {
+        const Impact i = drop(v, angle, e, mu, xi);
+        fraction[n] = (vt - i.v_out[0]) / bound;
+        // The spin follows from the same force through the lever r − δ: I ω' = ∫ (r − δ) F_t dt ≤ μ L⁺.
+        const double spin_fraction = i.w_out[1] * 0.4 * mass * r * r / (mu * ode.lever_impulse);
+        std::cout << "damped sliding e " << e << ", " << angle << " deg, xi " << xi << ": impulse / mu J+ "
+                  << fraction[n] << ", torque impulse / mu L+ " << spin_fraction << "\n";
+        EXPECT_LT(fraction[n], 1.005) << e << " " << angle << " " << xi;
+        EXPECT_LT(spin_fraction, 1.005) << e << " " << angle << " " << xi;
+        EXPECT_GT(fraction[n], e < 0.8 ? 0.95 : 0.99) << e << " " << angle << " " << xi;
+        EXPECT_NEAR(spin_fraction, fraction[n], 0.005) << e << " " << angle << " " << xi;
+        ++n;
+      }
+      EXPECT_NEAR(fraction[1], fraction[2], 0.002) << e << " " << angle;  // converged in Δt
     }
   }
 }

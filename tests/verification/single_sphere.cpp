@@ -284,7 +284,7 @@ TEST(SingleSphere, DampedSlidingImpactsStayWithinTheCoulombImpulse) {
   // μ max(F_n, 0), F_n the total normal force with its damping, and ξ_t is reset so that spring
   // plus damping equals the limit (DESIGN §4). In gross sliding the tangential impulse is bounded
   // by μ J⁺, J⁺ = ∫ max(F_n, 0) dt from the GSL solution of the damped normal contact; a cap on
-  // the spring alone would exceed it by the damping force (here 10× the limit at first touch).
+  // the spring alone would exceed it by the damping force (here 10–15× the limit at first touch, 15° and 10°).
   // The bound is not reached: while δ is small the damping c_t |v_s| exceeds μ F_n, the reset
   // leaves the spring holding ξ_t = (c_t |v_s| − μ F_n)/S_t against it, and as S_t ∝ √δ grows
   // the spring's force S_t ξ_t outgrows the damping's (∝ S_t^{1/2}) and pulls the total below

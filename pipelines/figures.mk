@@ -13,5 +13,5 @@ dag-figures: $(FIGURES)
 $(FIG)/fig05_failure_modes.png $(FIG)/fig05_failure_modes.svg: $(NORMAL_CASES:%=$(RESULTS)/%/impact.h5)
 $(foreach f,$(filter-out fig05_%,$(FIGURE_NAMES)),$(FIG)/$(f).png $(FIG)/$(f).svg): $(PSDS)
 
-$(FIG)/%.png $(FIG)/%.svg: $(SCENE_FILE) $(PIPE)/%.gp $(PIPE)/figure_style.gp $(PIPE)/figures.py | $(FIG)
+$(FIG)/%.png $(FIG)/%.svg: $(SCENE_FILE) $(PIPE)/%.gp $(PIPE)/figure_style.gp $(PIPE)/figures.py $(PIPE)/script_io.py | $(FIG)
 	@$(PY) $(PIPE)/figures.py $* $(FIG) $(filter %.json %.h5,$(filter-out $(SCENE_FILE),$^))

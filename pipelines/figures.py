@@ -12,7 +12,6 @@ and FIGDIR/NAME.svg only when both succeeded. Figures (Wang, Ge & Chen 2022):
   fig18_breakage_ratio      breakage ratio vs impact velocity, one line per angle (Fig. 18)
   fig19_damage_vs_breakage  damage ratio against breakage ratio of the same case (Fig. 19)
 """
-import json
 import os
 import subprocess
 import sys
@@ -20,20 +19,13 @@ import sys
 import h5py
 import numpy as np
 
+from script_io import fail, read_json
+
 PIPELINES = os.path.dirname(os.path.abspath(__file__))
 
 
-def fail(message):
-    print(f"figures.py: error: {message}", file=sys.stderr)
-    sys.exit(2)
-
-
 def read_psd(path):
-    try:
-        with open(path, encoding="utf-8") as f:
-            psd = json.load(f)
-    except (OSError, ValueError) as e:
-        fail(f"{path}: cannot read: {e}")
+    psd = read_json(path)
     for key in ("velocity", "angle_deg", "damage_ratio", "breakage_ratio", "distribution", "debris_cut"):
         if key not in psd:
             fail(f"{path}: {key}: missing")

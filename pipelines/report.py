@@ -8,13 +8,13 @@ the scene (name, file, SHA-256), the packing and bonding figures, one table row 
 fitted f_Mat, W_min, ψ with standard errors beside the paper's values (Wang, Ge & Chen 2022,
 §5.2), the figures, provenance (commits, tool versions, scene hash) and the total cost.
 """
-import glob
 import hashlib
-import json
 import os
 import sys
 
 import h5py
+
+from script_io import fail, read_json
 
 PAPER = {"f_mat": 0.037, "w_min": 102.5, "psi": 0.27}
 FIGURES = [("fig05_failure_modes", "Fig. 5: broken bonds by failure mode against time, normal impacts"),
@@ -25,18 +25,6 @@ FIGURES = [("fig05_failure_modes", "Fig. 5: broken bonds by failure mode against
            ("fig20_master_curve", "Fig. 20: the breakage master curve over v_eq (Eqs. 25–26)")]
 STEPS = ["pack", "bond", "simulate", "label-fragments", "fit-ellipsoid", "size-distribution", "fit-master-curve"]
 
-
-def fail(message):
-    print(f"report.py: error: {message}", file=sys.stderr)
-    sys.exit(2)
-
-
-def read_json(path):
-    try:
-        with open(path, encoding="utf-8") as f:
-            return json.load(f)
-    except (OSError, ValueError) as e:
-        fail(f"{path}: cannot read: {e}")
 
 
 def attributes(path):
@@ -124,7 +112,6 @@ def main(argv):
     if stale:
         lines += [f"**Warning:** these files descend from another version of the scene: {', '.join(stale)}", ""]
 
-    pack_cost, bond_cost = cost(packing_path), cost(assembly_path)
     initial_mass = rows[0]["psd"]["initial_mass"] if rows else None
     lines += ["## Packing and bonding", "",
               "| | |", "|---|---|",

@@ -10,10 +10,7 @@ and key when the sweep cannot be read; the tools validate the values themselves.
 import json
 import sys
 
-
-def fail(message):
-    print(f"sweep.py: error: {message}", file=sys.stderr)
-    sys.exit(2)
+from script_io import fail, read_json
 
 
 def numbers(impact, path, key):
@@ -30,11 +27,7 @@ def main(argv):
     if len(argv) < 2 or argv[1].startswith("-"):
         fail("usage: sweep.py SCENE.json [--steepest]")
     path = argv[1]
-    try:
-        with open(path, encoding="utf-8") as f:
-            scene = json.load(f)
-    except (OSError, ValueError) as e:
-        fail(f"{path}: cannot read the scene: {e}")
+    scene = read_json(path, "the scene")
     impact = scene.get("impact") if isinstance(scene, dict) else None
     if not isinstance(impact, dict):
         fail(f"{path}: impact: must be an object, got {json.dumps(impact)}")

@@ -1,5 +1,6 @@
 #include "cli/tool.hpp"
 
+#include <cctype>
 #include <cstdio>
 #include <iostream>
 
@@ -20,12 +21,19 @@ Tool::Tool(std::string name, std::string description) : name_(std::move(name)), 
 
 void Tool::add_scene_options() {
   app_.add_option("scene", scene_path_, "Scene file (JSON, see docs/scene.md)")->required()->type_name("SCENE");
-  app_.add_option("--set", overrides_,
-                  "Override a scene key, e.g. --set numerics.time_step_factor=0.1 (repeatable; validated like "
-                  "the file and recorded in the output's provenance)")
-      ->type_name("KEY=VALUE")
-      ->take_all()
-      ->allow_extra_args(false);
+  add_override_option(overrides_,
+                      "Override a scene key, e.g. --set numerics.time_step_factor=0.1 (repeatable; validated like "
+                      "the file and recorded in the output's provenance)");
+}
+
+void Tool::add_input(const std::string& name, std::string& path, std::string what) {
+  std::string upper = name;
+  for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  app_.add_option(name, path, std::move(what))->required()->type_name(upper);
+}
+
+void Tool::add_override_option(std::vector<std::string>& overrides, std::string what) {
+  app_.add_option("--set", overrides, std::move(what))->type_name("KEY=VALUE")->take_all()->allow_extra_args(false);
 }
 
 void Tool::add_output_option(std::string what) {

@@ -22,6 +22,10 @@ class Tool {
 
   /// Adds the positional SCENE argument and `--set KEY=VALUE` (repeatable).
   void add_scene_options();
+  /// Adds a required positional input file `name` (shown as NAME in --help).
+  void add_input(const std::string& name, std::string& path, std::string what);
+  /// Adds `--set KEY=VALUE` (repeatable) collecting into `overrides`.
+  void add_override_option(std::vector<std::string>& overrides, std::string what);
   /// Adds `-o,--output FILE` (required).
   void add_output_option(std::string what);
   /// Loads the scene named on the command line with its overrides (after parsing).

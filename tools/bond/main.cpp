@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
   cli::Tool tool("bond", "Bond every pair of spheres closer than eta (rA + rB); bond radius lambda min(rA, rB)");
   tool.add_scene_options();
   std::string packing;
-  tool.app().add_option("packing", packing, "packing.h5 from pack (/particles/{position,radius})")->required()->type_name("PACKING");
+  tool.add_input("packing", packing, "packing.h5 from pack (/particles/{position,radius})");
   tool.add_output_option("assembly.h5 to write (/particles/*, /bonds/{particles,radius,length})");
   return tool.run(argc, argv, [&] {
     const auto start = std::chrono::steady_clock::now();

@@ -10,8 +10,8 @@ int main(int argc, char** argv) {
                  "Semi-axes a >= b >= c of each fragment's equivalent ellipsoid and its sizes D1, D2 (Eq. 18), "
                  "and l0 = D2 of the intact body at t = 0");
   FitRequest rq;
-  tool.app().add_option("impact", rq.impact, "impact.h5 from simulate")->required()->type_name("IMPACT");
-  tool.app().add_option("fragments", rq.fragments, "fragments.h5 from label-fragments")->required()->type_name("FRAGMENTS");
+  tool.add_input("impact", rq.impact, "impact.h5 from simulate");
+  tool.add_input("fragments", rq.fragments, "fragments.h5 from label-fragments");
   tool.add_output_option("sizes.h5 to write");
   tool.app().add_option("--alpha", rq.alpha,
                         "alpha of Eq. 18, in (0, 1] (default: the scene's analysis.alpha, else 0.9)");
@@ -20,11 +20,7 @@ int main(int argc, char** argv) {
                   "moments: mass-moment ellipsoid; surface: least-squares quadric through the convex hull of the "
                   "sphere surfaces, moments below 10 particles (default: analysis.ellipsoid_method, else moments)")
       ->check(CLI::IsMember({"moments", "surface"}));
-  tool.app()
-      .add_option("--set", rq.overrides, "Override an analysis.* or master_curve.* key of the impact file's scene")
-      ->type_name("KEY=VALUE")
-      ->take_all()
-      ->allow_extra_args(false);
+  tool.add_override_option(rq.overrides, "Override an analysis.* or master_curve.* key of the impact file's scene");
   return tool.run(argc, argv, [&] {
     const auto start = std::chrono::steady_clock::now();
     rq.command_line = tool.command_line();

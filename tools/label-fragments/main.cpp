@@ -11,7 +11,7 @@ int main(int argc, char** argv) {
                  "(breadth-first search), numbered by decreasing mass (0 = the largest). Also writes <stem>.vtu "
                  "and <stem>.pvd of the final state for ParaView.");
   std::string impact;
-  tool.app().add_option("impact", impact, "impact.h5 from simulate")->required()->type_name("IMPACT");
+  tool.add_input("impact", impact, "impact.h5 from simulate");
   tool.add_output_option("fragments.h5 to write");
   return tool.run(argc, argv, [&] {
     const auto start = std::chrono::steady_clock::now();

@@ -24,8 +24,7 @@ int main(int argc, char** argv) {
   bool explain = false;
   setup.threads = omp_get_num_procs();
   auto& app = tool.app();
-  app.add_option("assembly", assembly_path, "assembly.h5 from bond (or hand-written: /particles/{position,radius})")
-      ->required();
+  tool.add_input("assembly", assembly_path, "assembly.h5 from bond (or hand-written: /particles/{position,radius})");
   tool.add_output_option("impact.h5 to write");
   app.add_option("--velocity", velocity, "Impact speed v (m/s), >= 0; 0 only when the assembly carries velocities")
       ->required();

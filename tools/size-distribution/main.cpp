@@ -10,17 +10,13 @@ int main(int argc, char** argv) {
                  "Fragment size distribution (cumulative mass fraction undersize vs D2/l0), breakage ratio, "
                  "damage ratio (Eq. 17) and bond counts by failure mode, as psd.json");
   PsdRequest rq;
-  tool.app().add_option("impact", rq.impact, "impact.h5 from simulate")->required()->type_name("IMPACT");
-  tool.app().add_option("fragments", rq.fragments, "fragments.h5 from label-fragments")->required()->type_name("FRAGMENTS");
-  tool.app().add_option("sizes", rq.sizes, "sizes.h5 from fit-ellipsoid")->required()->type_name("SIZES");
+  tool.add_input("impact", rq.impact, "impact.h5 from simulate");
+  tool.add_input("fragments", rq.fragments, "fragments.h5 from label-fragments");
+  tool.add_input("sizes", rq.sizes, "sizes.h5 from fit-ellipsoid");
   tool.add_output_option("psd.json to write");
   tool.app().add_option("--debris-cut", rq.debris_cut,
                         "D2/l0 below which a fragment is debris, > 0 (default: analysis.debris_cut, else 0.1)");
-  tool.app()
-      .add_option("--set", rq.overrides, "Override an analysis.* or master_curve.* key of the impact file's scene")
-      ->type_name("KEY=VALUE")
-      ->take_all()
-      ->allow_extra_args(false);
+  tool.add_override_option(rq.overrides, "Override an analysis.* or master_curve.* key of the impact file's scene");
   return tool.run(argc, argv, [&] {
     const auto start = std::chrono::steady_clock::now();
     rq.command_line = tool.command_line();

@@ -245,8 +245,9 @@ TEST(SingleSphere, ObliqueImpactsAgainstTheMindlinOde) {
   // bound, or v_t near normal incidence). Velocity Verlet is second order, but the projection
   // onto the Coulomb limit is first order at each switch: the error is C Δt/t_c of the scale,
   // Δt/t_c = 1/72 at ξ = 0.05, with C ≈ 0.07 measured here (≤ 0.10 % at every angle); the
-  // tolerance 0.5 % is 5× that, and two halvings of ξ must cut the error by ≥ 2.5 (order ≥ 0.66;
-  // measured 3.0 at 26°, where the stick phase is short, to 27).
+  // tolerance 0.5 % is 5× that. Two halvings of ξ, from 0.0125 to 0.003125 (asymptotic even at
+  // 26°, where the stick phase lasts few steps at ξ = 0.05), must cut the error by ≥ 3 (order
+  // ≥ 0.8; measured 3.6–8).
   const double v = 10, mu = 0.35;
   const test::MindlinImpact c = paper_sphere_on_plate(mu);
   const double k = mu * c.E_star / (6 * c.G_star);
@@ -260,9 +261,9 @@ TEST(SingleSphere, ObliqueImpactsAgainstTheMindlinOde) {
     EXPECT_EQ(ode.started_sliding, angle < stick_first) << angle;
     EXPECT_EQ(ode.switches == 0, angle < slide_throughout) << angle;
     const double scale = std::min(mu * 2 * vn, vt);
-    double error[2] = {0, 0};
+    double error[3] = {0, 0, 0};
     int n = 0;
-    for (double xi : {0.05, 0.0125}) {
+    for (double xi : {0.05, 0.0125, 0.003125}) {
       const Impact i = drop(v, angle, 1.0, mu, xi);
       const double eu = std::abs(i.v_out[0] - ode.u) / scale, ew = std::abs(i.w_out[1] - ode.omega) * r / scale;
       std::cout << angle << " deg, xi " << xi << ": reference v_t'/v_t " << ode.u / vt << ", r w'/v_t "
@@ -274,7 +275,7 @@ TEST(SingleSphere, ObliqueImpactsAgainstTheMindlinOde) {
     }
     // Without a switch the engine's error is second order and already at round-off level (< 1e-5).
     if (error[0] > 1e-5) {
-      EXPECT_GT(error[0] / error[1], 2.5) << angle;
+      EXPECT_GT(error[1] / error[2], 3.0) << angle;
     }
   }
 }

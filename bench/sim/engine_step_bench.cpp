@@ -1,4 +1,4 @@
-// What each physics switch saves (issue 7, "model only what a scene requires"): Engine::step() on
+// What each physics switch saves (docs/physics.md "Model only what the scene requires"): Engine::step() on
 // a bonded sphere of ~1,500 particles (the demo's size) built in code (a jittered FCC lattice cut to a sphere, bonded
 // by the paper's rule |xA − xB| ≤ 1.1 (rA + rB)), in a 20 m/s normal impact with the paper's
 // materials (data/scenes/paper.json). Every variant runs the same fixed number of steps from the
@@ -15,6 +15,7 @@
 #include "core/rng.hpp"
 #include "core/scene.hpp"
 #include "sim/engine.hpp"
+#include "sim/impact.hpp"
 
 using namespace dembreak;
 
@@ -94,7 +95,7 @@ void run_steps(benchmark::State& state, const std::vector<std::string>& set, boo
   double contacts = 0;
   for (auto _ : state) {
     state.PauseTiming();
-    Engine engine(scene, a, setup);
+    Engine engine = impact_engine(scene, a, setup);
     state.ResumeTiming();
     for (int s = 0; s < kSteps; ++s) engine.step();
     benchmark::DoNotOptimize(engine.position().data());

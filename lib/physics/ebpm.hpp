@@ -1,15 +1,16 @@
 #pragma once
-// Edinburgh Bonded Particle Model bond (Brown, Chen & Ooi 2014, Powder Technol. 262:1; seed paper
-// Eqs 4–13): a Timoshenko beam between two sphere centres, updated incrementally in a local frame.
+// Edinburgh Bonded Particle Model bond (Brown, Chen & Ooi 2014, A bond model for DEM simulation of
+// cementitious materials and deformable structures, Granular Matter 16:299–311; seed paper Eqs 4–13): a Timoshenko beam between two sphere centres, updated incrementally in a local frame.
 //
 // Local degrees of freedom per end (x̂ along the bond from A = α to B = β, ŷ, ẑ carried with it):
 //   u = (u_x, u_y, u_z, θ_x, θ_y, θ_z) of A, then of B (12 in all).
 // F = K u are the end loads (forces, then moments, per end) that hold the deformation; the bond
-// acts on A with −F_α, −M_α and on B with −F_β, −M_β (DESIGN §4). F_βx > 0 is tension.
+// acts on A with −F_α, −M_α and on B with −F_β, −M_β (docs/physics.md "Bonds"). F_βx > 0 is tension.
 #include <algorithm>
 #include <array>
 #include <cmath>
 
+#include "core/bond_network.hpp"
 #include "core/vec.hpp"
 
 namespace dembreak::ebpm {
@@ -52,7 +53,7 @@ struct Stresses {
 };
 Stresses stresses(const Stiffness& k, const Dof12& F);
 
-enum class FailureMode : signed char { intact = 0, tension = 1, compression = 2, shear = 3 };
+using dembreak::FailureMode;  // the modes of /bonds/failure_mode (core/bond_network.hpp)
 
 struct Strengths {
   double tensile = 0, compressive = 0, shear = 0;  // S_T, S_C, S_S
@@ -72,10 +73,10 @@ struct Frame {
 Frame initial_frame(const Vec3& axis);
 
 /// Carries ŷ from axis a to axis b by the smallest rotation that maps a onto b, then spins it by
-/// `spin` radians about b, and re-orthonormalises (DESIGN §4).
+/// `spin` radians about b, and re-orthonormalises (docs/physics.md "Bonds").
 Vec3 carry(const Vec3& y, const Vec3& a, const Vec3& b, double spin);
 
-/// One incremental step of a bond (Eqs 4–8, DESIGN §4): the end displacements Δd and rotations
+/// One incremental step of a bond (Eqs 4–8, docs/physics.md "Bonds"): the end displacements Δd and rotations
 /// Δθ of A and B over the step are projected on the mid-step frame (x̂_mid = normalise(x̂_old +
 /// x̂_new), ŷ carried to it with half the mean spin ½(Δθ_A + Δθ_B)·x̂_mid), F += K Δu, and the
 /// frame is carried on to the new axis with the other half of the spin. F stays in local

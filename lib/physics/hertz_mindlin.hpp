@@ -1,6 +1,6 @@
 #pragma once
 // Hertz–Mindlin (no slip) contact with EDEM's viscous damping, Coulomb friction and EDEM's
-// constant directional rolling friction (DESIGN §4; seed paper §2.2; Antypov & Elliott 2011 for
+// constant directional rolling friction (docs/physics.md "Contacts"; seed paper §2.2; Antypov & Elliott 2011 for
 // the restitution the damping gives). Pure functions of the pair's state and constants; the
 // engine in lib/sim applies them to particle pairs and the plate.
 #include "core/vec.hpp"

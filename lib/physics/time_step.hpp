@@ -1,5 +1,5 @@
 #pragma once
-// The critical time step of the seed paper's Eqs 14–16 (DESIGN §4).
+// The critical time step of the seed paper's Eqs 14–16 (docs/physics.md "Time step").
 #include <limits>
 
 namespace dembreak {

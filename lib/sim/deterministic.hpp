@@ -1,6 +1,6 @@
 #pragma once
 // Reductions whose result does not depend on the thread count: fixed chunks summed in parallel,
-// then the chunk sums added in chunk order (DESIGN §5: a fixed summation order).
+// then the chunk sums added in chunk order (docs/architecture.md "Conventions": a fixed summation order).
 #include <algorithm>
 #include <array>
 #include <cstddef>

@@ -1,38 +1,41 @@
 #pragma once
-// The oblique-impact engine (DESIGN §4, §5): EBPM bonds (Eqs 4–13), Hertz–Mindlin contacts,
-// a rigid plate z = 0, velocity Verlet, energy bookkeeping and stability checks.
+// The DEM engine (docs/physics.md; docs/architecture.md "Components"): EBPM bonds (Eqs 4–13),
+// Hertz–Mindlin contacts between particles and with rigid planar walls, velocity Verlet, energy
+// bookkeeping and stability checks. What a run starts from (particles, bonds, walls, time step) is
+// built outside it (sim/model.hpp, sim/impact.hpp); the engine holds the state and the kernels.
 //
 // One step (t → t + Δt):
 //   1. kick and drift: v ← v + ½Δt F/m, ω ← ω + ½Δt T/I (now the half-step values),
 //      x ← x + Δt v;
 //   2. Verlet list rebuilt when a sphere has moved more than half the skin relative to the body's
-//      mean displacement; the plate list when one has dropped more than half the skin;
+//      mean displacement; a wall's list when a sphere has come more than half the skin closer;
 //   3. bonds: increments Δd = Δt v(t+½Δt), Δθ = Δt ω(t+½Δt) in the mid-step frame, F += K Δu,
 //      failure check; broken pairs join the contact list in the same step;
-//   4. contacts and plate: Hertz–Mindlin with damping evaluated at the predicted velocity
+//   4. contacts and walls: Hertz–Mindlin with damping evaluated at the predicted velocity
 //      v(t+Δt) ≈ v(t+½Δt) + ½Δt F(t)/m (second order; the true v(t+Δt) needs F(t+Δt));
-//   5. gather in a fixed order per particle (bonds, then contacts, then plate, then gravity) and
+//   5. gather in a fixed order per particle (bonds, then contacts, then walls, then gravity) and
 //      kick: v ← v + ½Δt F/m, ω likewise. No floating-point sum crosses threads, so every
-//      dataset is bitwise identical for any thread count.
+//      dataset is bitwise identical for any thread count (docs/architecture.md "Conventions").
 #include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
 
 #include "core/progress.hpp"
-#include "core/scene.hpp"
 #include "physics/ebpm.hpp"
 #include "physics/hertz_mindlin.hpp"
 #include "physics/time_step.hpp"
-#include "sim/assembly.hpp"
+#include "sim/energy_ledger.hpp"
+#include "sim/abort_policy.hpp"
+#include "sim/model.hpp"
 #include "sim/neighbors.hpp"
+#include "sim/wall.hpp"
 
 namespace dembreak {
 
-struct ImpactSetup {
-  double velocity = 0;   // m/s, along (cos θ, 0, −sin θ)
-  double angle_deg = 90; // θ, from the plate
-  double end_time = 0;   // s (the clock starts at first contact)
+/// How a run is driven (not physics): its length, threads and output cadence.
+struct RunOptions {
+  double end_time = 0;   // s (an impact's clock starts at first contact)
   int threads = 1;
   int snapshots = 0;     // states written for animation, evenly in time (0: none)
   double neighbor_skin = 0.25;  // Verlet skin as a fraction of the smallest radius
@@ -40,20 +43,33 @@ struct ImpactSetup {
                                       // region costs more than it saves); results do not depend on it
 };
 
-struct EnergySample {
-  double time = 0, kinetic = 0, bond = 0, contact = 0, dissipated = 0, work = 0, total = 0;
+/// The numbers the engine needs, copied from the scene (engine_config) so that an Engine never
+/// refers back to a Scene.
+struct EngineConfig {
+  hm::Pair particle_contact;  // E*, G*, β, μ_s, μ_r of particle pairs (R*, m* filled per pair)
+  hm::Pair wall_contact;      // the same for particle–wall contacts (R* = r, m* = m)
+  Vec3 gravity = Vec3::Zero();
+  double time_step_factor = 0.05;  // ξ of Eq. 16
+  double energy_interval = 1e-5;   // s between energy samples
+  double energy_tolerance = 0.05;  // relative energy error that aborts the run
+  double strength_cov = 0;         // bond strength scatter (reported in terms(), drawn in make_bonds)
+  RunOptions run;
 };
+
+/// The scene's contact constants and numerics. The wall constants use the scene's plate material
+/// and contact.particle_plate (steel for the impact plate and for platens); none without a plate.
+EngineConfig engine_config(const Scene& scene, const RunOptions& run);
 
 struct HistorySample {
   double time = 0;
   std::int64_t broken_tension = 0, broken_compression = 0, broken_shear = 0;
   std::int64_t contacts = 0;  // particle–particle contacts with overlap
-  double plate_force = 0;     // total normal force on the plate (N)
+  double plate_force = 0;     // total normal force on the first wall (N)
 };
 
-/// What the scene switches on (DESIGN §4 "model only what the scene requires").
+/// What a run switches on (docs/physics.md "Model only what the scene requires").
 struct PhysicsTerms {
-  bool plate = false, gravity = false, bonds = false;
+  bool walls = false, gravity = false, bonds = false;
   bool pp_friction = false, pp_rolling = false, pw_friction = false, pw_rolling = false;
   bool strength_scatter = false;
 };
@@ -74,12 +90,14 @@ struct SnapshotView {
 
 class Engine {
  public:
-  Engine(const Scene& scene, const Assembly& assembly, const ImpactSetup& setup);
+  /// Δt = ξ · bounds.critical(). The particles' positions at t = 0 are /initial/position.
+  Engine(const EngineConfig& config, const TimeStepBounds& bounds, Particles particles, BondSet bonds,
+         std::vector<PlanarWall> walls);
 
   /// Runs to the end time. Throws RunError on instability (non-finite state or energy drift).
   void run(const ProgressFn& progress = {}, const std::function<void(const SnapshotView&)>& snapshot = {});
   /// One step t → t + Δt (samples energy and history when a sample is due). For tests and
-  /// drivers that inspect the state between steps.
+  /// drivers that decide themselves when to stop (e.g. a platen test).
   void step();
 
   double time_step() const { return dt_; }
@@ -88,8 +106,15 @@ class Engine {
   std::int64_t steps_planned() const { return steps_planned_; }
   double time() const { return time_; }
   const PhysicsTerms& terms() const { return terms_; }
-  /// Which physics terms the scene switches on, with the scene key and value that decide each.
-  std::string explain() const;
+  SnapshotView snapshot_view() const;
+
+  // Walls.
+  std::size_t wall_count() const { return walls_.size(); }
+  const PlanarWall& wall(std::size_t k) const { return walls_[k]; }
+  /// Normal force the particles exert on wall k now (N, > 0 when they push it).
+  double wall_force(std::size_t k) const;
+  /// Wall k's displacement along its normal since t = 0 (m).
+  double wall_travel(std::size_t k) const { return walls_[k].travel(time_); }
 
   // Results.
   const Vec3Array& position() const { return x_; }
@@ -105,11 +130,11 @@ class Engine {
   const std::vector<std::int8_t>& failure_mode() const { return mode_; }
   const std::vector<double>& break_time() const { return break_time_; }
   const std::vector<double>& stress_ratio() const { return ratio_; }
-  const std::vector<EnergySample>& energy() const { return energy_; }
+  const std::vector<EnergySample>& energy() const { return ledger_.samples(); }
   const std::vector<HistorySample>& history() const { return history_; }
-  std::int64_t broken(ebpm::FailureMode mode) const { return broken_[static_cast<int>(mode)]; }
+  std::int64_t broken(FailureMode mode) const { return broken_[static_cast<int>(mode)]; }
   /// |E_total − E_total(0)| / max(E_kin(0) + |work|, 1e-30 J), largest over the samples.
-  double max_energy_error() const { return max_energy_error_; }
+  double max_energy_error() const { return ledger_.max_error(); }
   std::int64_t neighbor_rebuilds() const { return rebuilds_; }
   /// The bond's end loads F = K u in local components (Eq. 6), for tests.
   const ebpm::Dof12& bond_load(std::size_t b) const { return load_[b]; }
@@ -119,13 +144,11 @@ class Engine {
   const Vec3Array& torque() const { return t_; }
 
  private:
-  void setup_particles(const Assembly& a, const ImpactSetup& s);
-  void setup_bonds(const Assembly& a);
-  void compute_time_step();
   void kick_drift();
-  void update_neighbor_lists(bool force);
+  /// `t`: the time the current positions belong to (the walls' positions then).
+  void update_neighbor_lists(bool force, double t);
   void rebuild_pairs();
-  void rebuild_plate_list();
+  void rebuild_wall_lists(double t);
   void rebuild_contact_adjacency();
   void bond_kernel();
   void process_breaks();
@@ -133,23 +156,25 @@ class Engine {
   void contact_kernel(double increment_dt);
   void gather_kick(bool kick, double increment_dt);
   template <bool Friction, bool Rolling>
-  void plate_contact(std::size_t p, double increment_dt, Vec3& f, Vec3& t);
+  void wall_contact(std::size_t w, std::size_t p, double increment_dt, Vec3& f, Vec3& t);
+  double wall_distance(std::size_t w, std::size_t p, double t) const;
   void compute_forces(double increment_dt, bool kick);
   void sample(bool check);
-  void check_finite() const;
 
-  const Scene& scene_;
-  ImpactSetup setup_;
+  RunOptions run_;
+  AbortPolicy abort_;
   PhysicsTerms terms_;
   double dt_ = 0;
   TimeStepBounds bounds_;
   double time_ = 0;
+  double force_time_ = 0;  // the time the forces being computed belong to (t + Δt within a step)
+  double energy_interval_ = 0;
   std::int64_t step_ = 0, steps_planned_ = 0;
 
   // Particles (structure of arrays).
   Vec3Array x_, v_, w_, f_, t_, x0_;
   std::vector<double> r_, m_, inv_m_, inertia_, inv_inertia_;
-  std::vector<double> dissipated_;  // per-particle share of contact and plate dissipation (J)
+  std::vector<double> dissipated_;  // per-particle share of contact and wall dissipation (J)
   double r_min_ = 0, r_max_ = 0;
   Vec3 gravity_ = Vec3::Zero();
   bool nonfinite_ = false;
@@ -168,7 +193,7 @@ class Engine {
   std::vector<std::uint8_t> broke_now_;
   std::vector<double> break_time_, ratio_, break_energy_;
   std::vector<std::uint32_t> bond_adj_start_, bond_adj_;  // per particle: bond index × 2 + side
-  std::int64_t broken_[4] = {0, 0, 0, 0};
+  std::int64_t broken_[failure_mode_count] = {0, 0, 0, 0};
   double dissipated_bank_ = 0;  // energy of broken bonds minus their contacts' initial energy
 
   // Particle–particle contacts: Verlet pairs with their tangential history.
@@ -185,16 +210,21 @@ class Engine {
   std::int64_t rebuilds_ = 0;
   std::vector<std::uint32_t> scratch_;
 
-  // Plate.
+  // Walls: per wall w and particle i, entry w·n + i.
   hm::Pair pw_;
-  std::vector<std::uint8_t> near_plate_;
-  std::vector<double> z_plate_ref_;
-  std::vector<Vec3> plate_xi_;
-  std::vector<double> plate_st_prev_, plate_power_prev_, plate_energy_, plate_force_;
+  std::vector<PlanarWall> walls_;
+  bool moving_walls_ = false;
+  std::vector<int> wall_axis_;  // the coordinate axis a wall is normal to, or −1
+  std::vector<std::uint8_t> near_wall_;
+  std::vector<double> wall_ref_;  // distance to the wall at the last list rebuild
+  std::vector<Vec3> wall_xi_;
+  std::vector<double> wall_st_prev_, wall_power_prev_, wall_energy_, wall_normal_force_;
+  std::vector<double> wall_work_power_prev_;  // F_on_particle · u_wall at the last step
+  std::vector<double> wall_work_;             // per particle: work done on it by moving walls (J)
 
-  std::vector<EnergySample> energy_;
+  EnergyLedger ledger_;
   std::vector<HistorySample> history_;
-  double energy_reference_ = 0, max_energy_error_ = 0, next_sample_ = 0;
+  double next_sample_ = 0;
 };
 
 }  // namespace dembreak

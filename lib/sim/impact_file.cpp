@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "analysis/damage.hpp"
+#include "core/bond_network.hpp"
 #include "io/hdf5.hpp"
 #include "io/vtu.hpp"
 
@@ -18,7 +18,8 @@ std::vector<double> column(const std::vector<T>& samples, F field) {
 }
 }  // namespace
 
-void write_impact(const std::string& path, const Engine& e, const ImpactSetup& setup, const Provenance& provenance) {
+void write_impact(const std::string& path, const Engine& e, const ImpactSetup& setup, const Provenance& provenance,
+                  const std::string& physics_terms) {
   H5Writer out(path);
   provenance.write(out);
   out.attr("time_step", e.time_step());
@@ -31,7 +32,7 @@ void write_impact(const std::string& path, const Engine& e, const ImpactSetup& s
   out.attr("steps", e.steps());
   out.attr("max_energy_error", e.max_energy_error());
   out.attr("neighbor_rebuilds", e.neighbor_rebuilds());
-  out.attr("physics_terms", e.explain());
+  out.attr("physics_terms", physics_terms);
 
   out.write_vec3("/particles/position", e.position());
   out.write_f64("/particles/radius", e.radius());

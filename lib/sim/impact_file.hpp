@@ -1,17 +1,20 @@
 #pragma once
-// impact.h5, the output of `simulate` (DESIGN §2; docs/file-formats.md), and its ParaView
-// snapshots (VTU per state + a PVD collection).
+// impact.h5, the output of `simulate` (docs/file-formats.md), and its ParaView snapshots (VTU per
+// state + a PVD collection).
 #include <string>
 #include <vector>
 
 #include "io/provenance.hpp"
 #include "sim/engine.hpp"
+#include "sim/impact.hpp"
 
 namespace dembreak {
 
 /// Writes the final state, bond state, energy and history series, /initial/position and the
-/// provenance with time_step, velocity, angle_deg, end_time and steps (atomic).
-void write_impact(const std::string& path, const Engine& engine, const ImpactSetup& setup, const Provenance& provenance);
+/// provenance with time_step, velocity, angle_deg, end_time and steps, and `physics_terms` (the
+/// --explain text) as attributes (atomic).
+void write_impact(const std::string& path, const Engine& engine, const ImpactSetup& setup, const Provenance& provenance,
+                  const std::string& physics_terms);
 
 /// Writes the snapshots of a run as `<stem>_snapshots/state_<k>.vtu` and `<stem>.pvd` beside
 /// `impact_path`: particles with radius, velocity, angular velocity and damage ratio; bonds as

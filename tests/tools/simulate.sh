@@ -144,7 +144,7 @@ expect 2 "no such file" "$SCENE" "$WORK/missing.h5" --velocity 10 --angle 90 "${
 expect 2 "--angle: must be in (0, 90] degrees, got 0" "$SCENE" "$WORK/one.h5" --velocity 10 --angle 0 "${O[@]}"
 expect 2 "--angle: must be in (0, 90] degrees, got 95" "$SCENE" "$WORK/one.h5" --velocity 10 --angle 95 "${O[@]}"
 expect 2 "--velocity: must be a finite number >= 0, got -1" "$SCENE" "$WORK/one.h5" --velocity -1 --angle 90 "${O[@]}"
-expect 2 "--velocity: 0 is allowed only when" "$SCENE" "$WORK/one.h5" --velocity 0 --angle 90 "${O[@]}"
+expect 2 "an impact velocity of 0 is allowed only when" "$SCENE" "$WORK/one.h5" --velocity 0 --angle 90 "${O[@]}"
 expect 2 "--end-time: must be > 0, got 0" "$SCENE" "$WORK/one.h5" --velocity 10 --angle 90 --end-time 0 "${O[@]}"
 expect 2 "numerics.time_step_factor: must be in (0, 10], got 0" "$SCENE" "$WORK/one.h5" --velocity 10 --angle 90 \
   --set numerics.time_step_factor=0 "${O[@]}"

@@ -1,4 +1,4 @@
-// Two bonded spheres with no plate (issue 3, verification items 1 and 2): free vibration periods
+// Two bonded spheres with no plate (docs/physics.md "Bonds"): free vibration periods
 // against beam theory and the linear 12-DOF eigenproblem, failure times against the analytic
 // motion, each failure mode, and the paper's time step (Eqs 14–16).
 #include <gtest/gtest.h>
@@ -9,6 +9,7 @@
 
 #include "physics/ebpm.hpp"
 #include "sim/engine.hpp"
+#include "sim/impact.hpp"
 #include "support/test_scene.hpp"
 
 using namespace dembreak;
@@ -57,7 +58,7 @@ double period(Engine& engine, const std::function<double(const Engine&)>& signal
 
 TEST(BondedPair, AxialVibrationPeriod) {
   const Scene scene = free_scene();
-  Engine e(scene, pair(Vec3(0.01, 0, 0), Vec3::Zero()), still());
+  Engine e = impact_engine(scene, pair(Vec3(0.01, 0, 0), Vec3::Zero()), still());
   const double ka = e.bond_stiffness(0).axial;
   const double T = 2 * std::numbers::pi / std::sqrt(2 * ka / mass);  // reduced mass m/2
   const double measured = period(e, [](const Engine& s) { return s.velocity()[1][0] - s.velocity()[0][0]; }, 5);
@@ -69,7 +70,7 @@ TEST(BondedPair, AxialVibrationPeriod) {
 
 TEST(BondedPair, TorsionalVibrationPeriod) {
   const Scene scene = free_scene();
-  Engine e(scene, pair(Vec3::Zero(), Vec3(10, 0, 0)), still());
+  Engine e = impact_engine(scene, pair(Vec3::Zero(), Vec3(10, 0, 0)), still());
   const double kt = e.bond_stiffness(0).torsional;
   const double T = 2 * std::numbers::pi / std::sqrt(2 * kt / inertia);
   const double measured =
@@ -100,7 +101,7 @@ TEST(BondedPair, BendingModesMatchTheLinearEigenproblem) {
     a.velocity = {Vec3(0, amp * shape[0], 0), Vec3(0, amp * shape[2], 0)};
     a.angular_velocity = {Vec3(0, 0, amp * shape[1]), Vec3(0, 0, amp * shape[3])};
     a.has_velocities = true;
-    Engine e(scene, a, still());
+    Engine e = impact_engine(scene, a, still());
     const double T = 2 * std::numbers::pi / std::sqrt(w2);
     const double measured = period(e, [](const Engine& s) { return s.angular_velocity()[1][2]; }, 4);
     EXPECT_NEAR(measured / T, 1.0, 0.01) << "mode " << m;
@@ -113,7 +114,7 @@ TEST(BondedPair, TensionFailureAtThePredictedTime) {
   // (no moment) reaches S_T = 60 MPa at t_b = asin(S_T A ω / (u k_a)) / ω.
   const Scene scene = free_scene();
   const double u = 8.0;
-  Engine e(scene, pair(Vec3(u, 0, 0), Vec3::Zero()), still(2e-5));
+  Engine e = impact_engine(scene, pair(Vec3(u, 0, 0), Vec3::Zero()), still(2e-5));
   const auto k = e.bond_stiffness(0);
   const double w = std::sqrt(2 * k.axial / mass);
   const double arg = 60e6 * k.area * w / (u * k.axial);
@@ -128,7 +129,7 @@ TEST(BondedPair, TensionFailureAtThePredictedTime) {
 TEST(BondedPair, CompressionFailureAtThePredictedTime) {
   const Scene scene = free_scene({"bond.compressive_strength=60e6"});
   const double u = 8.0;
-  Engine e(scene, pair(Vec3(-u, 0, 0), Vec3::Zero()), still(2e-5));
+  Engine e = impact_engine(scene, pair(Vec3(-u, 0, 0), Vec3::Zero()), still(2e-5));
   const auto k = e.bond_stiffness(0);
   const double w = std::sqrt(2 * k.axial / mass);
   const double t_b = std::asin(60e6 * k.area * w / (u * k.axial)) / w;
@@ -142,7 +143,7 @@ TEST(BondedPair, TorsionFailsInShearAtThePredictedTime) {
   // (Eq. 13) reaches S_S = 60 MPa at t_b.
   const Scene scene = free_scene();
   const double spin = 10000;
-  Engine e(scene, pair(Vec3::Zero(), Vec3(spin, 0, 0)), still(2e-5));
+  Engine e = impact_engine(scene, pair(Vec3::Zero(), Vec3(spin, 0, 0)), still(2e-5));
   const auto k = e.bond_stiffness(0);
   const double w = std::sqrt(2 * k.torsional / inertia);
   const double arg = 60e6 * 2 * k.inertia / k.radius * w / (spin * k.torsional);
@@ -158,7 +159,7 @@ TEST(BondedPair, TransverseShearFailsInShearWhenShearIsWeak) {
   // paper's S_S = S_T the bending stress (6× the shear stress for L = 4 r_b) fails it in tension.
   for (auto [ss, mode] : {std::pair{"5e6", ebpm::FailureMode::shear}, std::pair{"60e6", ebpm::FailureMode::tension}}) {
     const Scene scene = free_scene({std::string("bond.shear_strength=") + ss});
-    Engine e(scene, pair(Vec3(0, 10.0, 0), Vec3::Zero()), still(5e-5));
+    Engine e = impact_engine(scene, pair(Vec3(0, 10.0, 0), Vec3::Zero()), still(5e-5));
     e.run();
     EXPECT_EQ(e.failure_mode()[0], static_cast<std::int8_t>(mode)) << ss;
   }
@@ -171,7 +172,7 @@ TEST(BondedPair, RigidMotionsGiveNoLoad) {
   a.velocity = {Vec3(3, -2, 1), Vec3(3, -2, 1)};
   a.angular_velocity = {Vec3(500, 0, 0), Vec3(500, 0, 0)};
   a.has_velocities = true;
-  Engine e(scene, a, still(1e-4));
+  Engine e = impact_engine(scene, a, still(1e-4));
   e.run();
   const double scale = e.bond_stiffness(0).axial * 1e-12;  // the load of a 1 pm stretch
   for (double f : e.bond_load(0)) EXPECT_LE(std::abs(f), scale);
@@ -179,14 +180,14 @@ TEST(BondedPair, RigidMotionsGiveNoLoad) {
 
 TEST(TimeStep, PaperParametersGive606e8) {
   // Two of the smallest spheres (r_min = 1.15 mm) bonded with the paper's Table 2: the Rayleigh
-  // bound of Eq. 16 governs and ξ = 0.05 gives 6.06e-8 s (DESIGN §4).
+  // bound of Eq. 16 governs and ξ = 0.05 gives 6.06e-8 s (docs/physics.md "Time step").
   const Scene scene = test::paper_scene();
   const double rm = 1.15e-3;
   const Assembly a = test::make_assembly({Vec3(0, 0, 0.01), Vec3(2 * rm, 0, 0.01)}, {rm, rm}, {{0, 1}});
   ImpactSetup s;
   s.velocity = 10;
   s.end_time = 1e-6;
-  Engine e(scene, a, s);
+  Engine e = impact_engine(scene, a, s);
   EXPECT_NEAR(e.time_step(), 6.06e-8, 0.005e-8);
   EXPECT_LT(e.time_step_bounds().rayleigh, e.time_step_bounds().bond);
   EXPECT_LT(e.time_step_bounds().rayleigh, e.time_step_bounds().rotational);

@@ -1,5 +1,5 @@
-// Energy bookkeeping and determinism of a small bonded cluster hitting the plate (issue 3,
-// verification items 6 and 8).
+// Energy bookkeeping and determinism of a small bonded cluster hitting the plate
+// (docs/physics.md "Energy bookkeeping", "Neighbour search and determinism").
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,6 +7,7 @@
 
 #include "core/rng.hpp"
 #include "sim/engine.hpp"
+#include "sim/impact.hpp"
 #include "support/test_scene.hpp"
 
 using namespace dembreak;
@@ -40,7 +41,7 @@ TEST(Energy, ElasticFrictionlessUnbreakableClusterConservesEnergy) {
                                          "bond.shear_strength=1e300", "numerics.energy_interval=1e-7"});
   const Assembly a = cluster(4, 1);
   ASSERT_GT(a.bond_count(), 100u);
-  Engine e(scene, a, impact(10, 60, 4e-5));
+  Engine e = impact_engine(scene, a, impact(10, 60, 4e-5));
   e.run();
   EXPECT_EQ(e.broken(ebpm::FailureMode::tension) + e.broken(ebpm::FailureMode::compression) +
                 e.broken(ebpm::FailureMode::shear), 0);
@@ -56,7 +57,7 @@ TEST(Energy, ElasticFrictionlessUnbreakableClusterConservesEnergy) {
 TEST(Energy, DissipationAccountsForTheLossWithDampingFrictionAndBreakage) {
   const Scene scene = test::paper_scene({"numerics.energy_interval=1e-7"});
   const Assembly a = cluster(4, 2);
-  Engine e(scene, a, impact(30, 45, 6e-5));
+  Engine e = impact_engine(scene, a, impact(30, 45, 6e-5));
   e.run();
   const auto& last = e.energy().back();
   const std::int64_t broken = e.broken(ebpm::FailureMode::tension) + e.broken(ebpm::FailureMode::compression) +
@@ -70,8 +71,8 @@ TEST(Energy, DissipationAccountsForTheLossWithDampingFrictionAndBreakage) {
 TEST(Determinism, OneAndTwoThreadsGiveBitwiseIdenticalResults) {
   const Scene scene = test::paper_scene({"numerics.energy_interval=1e-6"});
   const Assembly a = cluster(5, 3);
-  Engine one(scene, a, impact(40, 60, 4e-5, 1));
-  Engine two(scene, a, impact(40, 60, 4e-5, 2));
+  Engine one = impact_engine(scene, a, impact(40, 60, 4e-5, 1));
+  Engine two = impact_engine(scene, a, impact(40, 60, 4e-5, 2));
   one.run();
   two.run();
   ASSERT_EQ(one.steps(), two.steps());

@@ -1,11 +1,10 @@
-// Numerical stability at the extremes (issue 7): each case either gives a finite, physically
+// Numerical stability at the extremes (docs/speed-accuracy.md): each case either gives a finite, physically
 // sensible result, asserted against theory or a conservation law with the tolerance stated, or
 // stops with a RunError that names the cause. Small cases built in code (tests/support), so the
 // whole file runs in seconds. The long-run drift is in slow_extremes.cpp.
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <deque>
 #include <iostream>
 #include <numbers>
 
@@ -13,6 +12,7 @@
 #include "core/format.hpp"
 #include "core/rng.hpp"
 #include "sim/engine.hpp"
+#include "sim/impact.hpp"
 #include "support/test_scene.hpp"
 
 using namespace dembreak;
@@ -92,7 +92,7 @@ const Assembly& small_cluster() {
 TEST(Extremes, TimeStepFactorJustBelowTheLimitIsStable) {
   const Scene scene = test::paper_scene(unbreakable + std::vector<std::string>{"numerics.time_step_factor=0.6",
                                                                                "numerics.energy_interval=1e-6"});
-  Engine e(scene, small_cluster(), impact(10, 90, 1e-4));
+  Engine e = impact_engine(scene, small_cluster(), impact(10, 90, 1e-4));
   ASSERT_NO_THROW(e.run());
   EXPECT_TRUE(all_finite(e));
   // Measured 6.9e-3: the O(Δt²) error at 12× the step of ξ = 0.05 (7e-4 at ξ = 0.2).
@@ -104,7 +104,7 @@ TEST(Extremes, TimeStepFactorAboveTheLimitAbortsNamingTheFactor) {
   for (double xi : {0.75, 1.6}) {  // just above the limit, and far above it (diverging in a few steps)
     const Scene scene = test::paper_scene(unbreakable + std::vector<std::string>{
                                               "numerics.time_step_factor=" + num(xi), "numerics.energy_interval=1e-6"});
-    Engine e(scene, small_cluster(), impact(10, 90, 1e-4));
+    Engine e = impact_engine(scene, small_cluster(), impact(10, 90, 1e-4));
     try {
       e.run();
       ADD_FAILURE() << "xi = " << xi << " ran to the end; max energy error " << e.max_energy_error();
@@ -121,7 +121,7 @@ TEST(Extremes, TimeStepFactorAboveTheLimitAbortsNamingTheFactor) {
 TEST(Extremes, RestitutionOneConservesEnergyWithNothingDissipated) {
   const Scene scene = test::paper_scene(frictionless_elastic + unbreakable +
                                         std::vector<std::string>{"numerics.energy_interval=1e-6"});
-  Engine e(scene, small_cluster(), impact(10, 60, 1e-4));
+  Engine e = impact_engine(scene, small_cluster(), impact(10, 60, 1e-4));
   e.run();
   const auto& last = e.energy().back();
   // β = 0: no damping, no friction, no breakage, so nothing may be booked as dissipated (exact),
@@ -136,7 +136,7 @@ TEST(Extremes, RestitutionZeroIsFiniteAndBalancesEnergy) {
                                                                  "contact.particle_particle.restitution=0",
                                                                  "numerics.energy_interval=1e-6"} +
                                         unbreakable);
-  Engine e(scene, small_cluster(), impact(10, 90, 1e-4));
+  Engine e = impact_engine(scene, small_cluster(), impact(10, 90, 1e-4));
   e.run();
   EXPECT_TRUE(all_finite(e));
   // Critical damping (β = −1): the energy balance still closes to 1 %, and the damping has
@@ -144,7 +144,7 @@ TEST(Extremes, RestitutionZeroIsFiniteAndBalancesEnergy) {
   EXPECT_LT(e.max_energy_error(), 0.01);
   EXPECT_GT(e.energy().back().dissipated, 0.0);
   const Scene ref_scene = test::paper_scene(unbreakable + std::vector<std::string>{"numerics.energy_interval=1e-6"});
-  Engine ref(ref_scene, small_cluster(), impact(10, 90, 1e-4));
+  Engine ref = impact_engine(ref_scene, small_cluster(), impact(10, 90, 1e-4));
   ref.run();
   EXPECT_LT(momentum(e)[2], momentum(ref)[2]);
 }
@@ -154,12 +154,10 @@ TEST(Extremes, RestitutionZeroIsFiniteAndBalancesEnergy) {
 namespace {
 Engine one_sphere(const std::vector<std::string>& set, double angle, double end_time, const Vec3& spin = Vec3::Zero(),
                   double v = 1) {
-  static std::deque<Scene> scenes;  // the engine keeps a reference to its scene
-  scenes.push_back(test::paper_scene(set));
   Assembly a = test::make_assembly({Vec3(0, 0, 0)}, {rbar});
   a.angular_velocity = {spin};
   a.has_velocities = true;
-  return Engine(scenes.back(), a, impact(v, angle, end_time));
+  return impact_engine(test::paper_scene(set), a, impact(v, angle, end_time));
 }
 }  // namespace
 
@@ -215,7 +213,7 @@ TEST(Extremes, ZeroRollingFrictionKeepsASpinExactly) {
 // --- impact speed 0.1 m/s and 200 m/s ---------------------------------------------------------
 TEST(Extremes, SlowImpactBreaksNothingAndRebounds) {
   const Scene scene = test::paper_scene({"numerics.energy_interval=1e-6"});
-  Engine e(scene, small_cluster(), impact(0.1, 90, 4e-4));
+  Engine e = impact_engine(scene, small_cluster(), impact(0.1, 90, 4e-4));
   e.run();
   EXPECT_EQ(broken(e), 0);  // 0.1 m/s is far below breakage (the paper's lowest case is 10 m/s)
   EXPECT_GT(momentum(e)[2], 0.0);
@@ -224,7 +222,7 @@ TEST(Extremes, SlowImpactBreaksNothingAndRebounds) {
 
 TEST(Extremes, VeryFastImpactShattersWithAFiniteBalancedState) {
   const Scene scene = test::paper_scene({"numerics.energy_interval=1e-6"});
-  Engine e(scene, small_cluster(), impact(200, 90, 5e-5));
+  Engine e = impact_engine(scene, small_cluster(), impact(200, 90, 5e-5));
   e.run();
   EXPECT_TRUE(all_finite(e));
   const double damage = static_cast<double>(broken(e)) / static_cast<double>(small_cluster().bond_count());
@@ -237,7 +235,7 @@ TEST(Extremes, VeryFastImpactShattersWithAFiniteBalancedState) {
 // --- impact angle 1° (grazing) and 90° ----------------------------------------------------------
 TEST(Extremes, GrazingImpactObeysCoulombOnTheTotalImpulse) {
   const Scene scene = test::paper_scene({"numerics.energy_interval=1e-6"});
-  Engine e(scene, small_cluster(), impact(40, 1, 1e-4));
+  Engine e = impact_engine(scene, small_cluster(), impact(40, 1, 1e-4));
   const Impulses j = run_with_impulse(e);
   EXPECT_TRUE(all_finite(e));
   // The plate is the only external body: the tangential impulse it gives is at most μ_s times
@@ -255,7 +253,7 @@ TEST(Extremes, NormalImpactOfASymmetricEqualRadiusClusterStaysSymmetric) {
   // (measured 6e-6 of p_z with the paper's strengths), which is sensitivity, not asymmetry.
   const Assembly a = cluster(3, 1, 0);
   const Scene scene = test::paper_scene(unbreakable + std::vector<std::string>{"numerics.energy_interval=1e-6"});
-  Engine e(scene, a, impact(40, 90, 1e-4));
+  Engine e = impact_engine(scene, a, impact(40, 90, 1e-4));
   const Vec3 p0 = momentum(e);
   e.run();
   const Vec3 p = momentum(e);
@@ -269,13 +267,13 @@ TEST(Extremes, NormalImpactOfASymmetricEqualRadiusClusterStaysSymmetric) {
 TEST(Extremes, UnbreakableBondsNeverBreakAndConserveEnergy) {
   const Scene scene = test::paper_scene(frictionless_elastic + unbreakable +
                                         std::vector<std::string>{"numerics.energy_interval=1e-6"});
-  Engine e(scene, small_cluster(), impact(60, 60, 1e-4));
+  Engine e = impact_engine(scene, small_cluster(), impact(60, 60, 1e-4));
   e.run();
   EXPECT_EQ(broken(e), 0);
   EXPECT_LT(e.max_energy_error(), 1e-3);
   // The paper's full dissipative model at the same speed: no break, the balance still closes.
   const Scene lossy = test::paper_scene(unbreakable + std::vector<std::string>{"numerics.energy_interval=1e-6"});
-  Engine f(lossy, small_cluster(), impact(60, 60, 1e-4));
+  Engine f = impact_engine(lossy, small_cluster(), impact(60, 60, 1e-4));
   f.run();
   EXPECT_EQ(broken(f), 0);
   EXPECT_LT(f.max_energy_error(), 0.005);
@@ -284,7 +282,7 @@ TEST(Extremes, UnbreakableBondsNeverBreakAndConserveEnergy) {
 TEST(Extremes, NearZeroStrengthsBreakEveryBondAtFirstContact) {
   const Scene scene = test::paper_scene({"bond.tensile_strength=1e-3", "bond.compressive_strength=1e-3",
                                          "bond.shear_strength=1e-3", "numerics.energy_interval=1e-6"});
-  Engine e(scene, small_cluster(), impact(40, 90, 1e-4));
+  Engine e = impact_engine(scene, small_cluster(), impact(40, 90, 1e-4));
   e.run();
   // The plate force first acts at the end of step 1 (the spheres start tangent to it, F(0) = 0),
   // so the bonds of the bottom spheres first deform, and break, in step 2; the rest break as the
@@ -316,14 +314,13 @@ namespace {
 /// Two unbonded spheres (radii r1, r2) in a head-on collision along x, no plate; returns the
 /// relative normal velocity after over before, and the relative momentum change.
 std::pair<double, double> collide(double r1, double r2, double e_restitution) {
-  static std::deque<Scene> scenes;
-  scenes.push_back(test::paper_scene({"plate=null", "contact.particle_particle.static_friction=0",
-                                      "contact.particle_particle.rolling_friction=0",
-                                      "contact.particle_particle.restitution=" + std::to_string(e_restitution)}));
+  const Scene scene = test::paper_scene({"plate=null", "contact.particle_particle.static_friction=0",
+                                         "contact.particle_particle.rolling_friction=0",
+                                         "contact.particle_particle.restitution=" + std::to_string(e_restitution)});
   Assembly a = test::make_assembly({Vec3(0, 0, 0), Vec3(r1 + r2 + 1e-6, 0, 0)}, {r1, r2});
   a.velocity = {Vec3(1, 0, 0), Vec3(-1, 0, 0)};
   a.has_velocities = true;
-  Engine e(scenes.back(), a, impact(0, 90, 1e-4));
+  Engine e = impact_engine(scene, a, impact(0, 90, 1e-4));
   const Vec3 p0 = momentum(e);
   e.run();
   const double rel = (e.velocity()[1][0] - e.velocity()[0][0]) / 2.0;
@@ -348,7 +345,7 @@ TEST(Extremes, RadiusRatioTenBondedPairImpactIsStableAndBalanced) {
   // (r_b = λ r_small) is soft against the large mass. Stable, no garbage, balance to 1 %.
   const Assembly a = test::make_assembly({Vec3(0, 0, 0), Vec3(0, 0, 11 * rbar)}, {10 * rbar, rbar}, {{0, 1}});
   const Scene scene = test::paper_scene(unbreakable + std::vector<std::string>{"numerics.energy_interval=1e-6"});
-  Engine e(scene, a, impact(10, 60, 2e-4));
+  Engine e = impact_engine(scene, a, impact(10, 60, 2e-4));
   e.run();
   EXPECT_TRUE(all_finite(e));
   EXPECT_LT(e.max_energy_error(), 0.01);
@@ -361,7 +358,7 @@ TEST(Extremes, StiffBondsTakeOverTheTimeStepAndStayStable) {
   // paper's values), so Δt follows the bonds and the run stays stable and balanced.
   const Scene scene = test::paper_scene(unbreakable + std::vector<std::string>{"bond.youngs_modulus=7e13",
                                                                                "numerics.energy_interval=1e-6"});
-  Engine e(scene, small_cluster(), impact(10, 90, 2e-5));
+  Engine e = impact_engine(scene, small_cluster(), impact(10, 90, 2e-5));
   const auto& b = e.time_step_bounds();
   EXPECT_LT(std::min(b.bond, b.rotational), b.rayleigh);
   EXPECT_DOUBLE_EQ(e.time_step(), 0.05 * std::min({b.bond, b.rotational, b.rayleigh}));

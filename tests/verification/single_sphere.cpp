@@ -1,7 +1,7 @@
 // One sphere on the plate against Hertz theory, EDEM's restitution, independent ODE solutions
 // (GSL odeiv2, rk8pd: the normal contact, and the Mindlin spring with its Coulomb limit for oblique
-// impacts in the sliding and sticking regimes) and rigid-body impulse theory (issue 3,
-// verification items 3, 4, 5 and 7).
+// impacts in the sliding and sticking regimes) and rigid-body impulse theory (docs/physics.md
+// "Contacts", "Verification").
 #include <gtest/gtest.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
@@ -12,6 +12,7 @@
 #include <numbers>
 
 #include "sim/engine.hpp"
+#include "sim/impact.hpp"
 #include "support/mindlin_ode.hpp"
 #include "support/test_scene.hpp"
 
@@ -38,7 +39,7 @@ Impact drop(double v, double angle_deg, double e, double mu, double xi = 0.05) {
   s.velocity = v;
   s.angle_deg = angle_deg;
   s.end_time = 1;  // stepped by hand
-  Engine engine(scene, a, s);
+  Engine engine = impact_engine(scene, a, s);
   Impact out;
   out.dt = engine.time_step();
   double previous = 0;
@@ -67,7 +68,7 @@ double e_star() {
 }
 double damping_ratio(double e) { return std::log(e) / std::sqrt(std::log(e) * std::log(e) + std::numbers::pi * std::numbers::pi); }
 
-/// The same normal contact ODE (DESIGN §4) solved by GSL: m δ'' = −F_n, F_n = F_el(δ) + c(δ) δ',
+/// The same normal contact ODE (docs/physics.md "Contacts") solved by GSL: m δ'' = −F_n, F_n = F_el(δ) + c(δ) δ',
 /// with the impulses that bound friction: J⁺ = ∫ max(F_n, 0) dt and L⁺ = ∫ (r − δ) max(F_n, 0) dt.
 struct OdeResult {
   double duration, restitution, positive_impulse, lever_impulse;
@@ -283,7 +284,7 @@ TEST(SingleSphere, ObliqueImpactsAgainstTheMindlinOde) {
 TEST(SingleSphere, DampedSlidingImpactsStayWithinTheCoulombImpulse) {
   // e < 1: the Coulomb limit applies to the total tangential force (spring + damping) against
   // μ max(F_n, 0), F_n the total normal force with its damping, and ξ_t is reset so that spring
-  // plus damping equals the limit (DESIGN §4). In gross sliding the tangential impulse is bounded
+  // plus damping equals the limit (docs/physics.md "Contacts"). In gross sliding the tangential impulse is bounded
   // by μ J⁺, J⁺ = ∫ max(F_n, 0) dt from the GSL solution of the damped normal contact; a cap on
   // the spring alone would exceed it by the damping force (here 10–15× the limit at first touch, 15° and 10°).
   // The bound is not reached: while δ is small the damping c_t |v_s| exceeds μ F_n, the reset

@@ -1,4 +1,4 @@
-// The long-run extreme (issue 7): energy drift over 10⁶ steps, measured and bounded. Label "slow"
+// The long-run extreme (docs/speed-accuracy.md): energy drift over 10⁶ steps, measured and bounded. Label "slow"
 // (ctest -L slow), left out of the default suite.
 #include <gtest/gtest.h>
 
@@ -7,6 +7,7 @@
 
 #include "core/rng.hpp"
 #include "sim/engine.hpp"
+#include "sim/impact.hpp"
 #include "support/test_scene.hpp"
 
 using namespace dembreak;
@@ -37,7 +38,7 @@ TEST(SlowExtremes, EnergyDriftPerMillionSteps) {
   ImpactSetup setup;
   setup.velocity = 0;
   setup.end_time = 1;
-  Engine e(scene, a, setup);
+  Engine e = impact_engine(scene, a, setup);
   const std::int64_t steps = 1000000;
   const double e0 = e.energy().front().total;
   for (std::int64_t s = 0; s < steps; ++s) e.step();

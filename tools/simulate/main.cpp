@@ -1,30 +1,31 @@
-// simulate SCENE assembly.h5 --velocity V --angle DEG -o impact.h5: one oblique impact (DESIGN §2, §4).
+// simulate SCENE assembly.h5 --velocity V --angle DEG -o impact.h5: one oblique impact
+// (docs/tools/simulate.md). The CLI only; the run is run_simulate() in lib/sim.
 #include <omp.h>
 
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 
 #include "cli/progress.hpp"
 #include "cli/tool.hpp"
 #include "core/errors.hpp"
 #include "core/format.hpp"
-#include "sim/engine.hpp"
-#include "sim/impact_file.hpp"
+#include "sim/run_simulate.hpp"
 
 using namespace dembreak;
 
 int main(int argc, char** argv) {
   cli::Tool tool("simulate", "Oblique impact of a bonded assembly on a rigid plate (EBPM bonds, Hertz-Mindlin contacts)");
   tool.add_scene_options();
-  std::string assembly_path;
-  ImpactSetup setup;
+  SimulateRequest request;
+  ImpactSetup& setup = request.setup;
   double velocity = std::nan(""), angle = std::nan(""), end_time = std::nan("");
   bool explain = false;
   setup.threads = omp_get_num_procs();
   auto& app = tool.app();
-  tool.add_input("assembly", assembly_path, "assembly.h5 from bond (or hand-written: /particles/{position,radius})");
+  tool.add_input("assembly", request.assembly, "assembly.h5 from bond (or hand-written: /particles/{position,radius})");
   tool.add_output_option("impact.h5 to write");
   app.add_option("--velocity", velocity, "Impact speed v (m/s), >= 0; 0 only when the assembly carries velocities")
       ->required();
@@ -41,7 +42,7 @@ int main(int argc, char** argv) {
 
   return tool.run(argc, argv, [&] {
     const auto start = std::chrono::steady_clock::now();
-    Scene scene = tool.load_scene();
+    const Scene scene = tool.load_scene();
     if (!std::isfinite(velocity) || velocity < 0)
       throw InputError("--velocity: must be a finite number >= 0, got " + num(velocity));
     if (!(angle > 0 && angle <= 90)) throw InputError("--angle: must be in (0, 90] degrees, got " + num(angle));
@@ -53,45 +54,24 @@ int main(int argc, char** argv) {
     setup.velocity = velocity;
     setup.angle_deg = angle;
     setup.end_time = std::isnan(end_time) ? scene.numerics.end_time : end_time;
-    const Assembly assembly = read_assembly(assembly_path, scene);
-    if (velocity == 0 && !assembly.has_velocities)
-      throw InputError("--velocity: 0 is allowed only when " + assembly_path +
-                       " carries /particles/velocity or /particles/angular_velocity");
-
-    Engine engine(scene, assembly, setup);
-    if (explain) std::cerr << "simulate: physics terms of scene " << scene.name << ":\n" << engine.explain();
-    std::optional<SnapshotWriter> snapshots;
-    if (setup.snapshots > 0) snapshots.emplace(tool.output());
-    {
-      cli::StderrProgress progress("simulate");
-      const auto run_start = std::chrono::steady_clock::now();
-      const auto planned = static_cast<double>(engine.steps_planned());
-      auto report = [&](double fraction, const std::string& detail) {
-        char rate[64];
-        std::snprintf(rate, sizeof rate, ", %.3g steps/s", fraction * planned / std::max(cli::seconds_since(run_start), 1e-9));
-        progress.update(fraction, detail + rate);
+    request.output = tool.output();
+    request.command_line = tool.command_line();
+    if (explain)
+      request.explain = [&](const std::string& text) {
+        std::cerr << "simulate: physics terms of scene " << scene.name << ":\n" << text;
       };
-      engine.run(report, [&](const SnapshotView& s) {
-        if (snapshots) (*snapshots)(s);
-      });
-    }
-    auto provenance = make_provenance("simulate", tool.command_line(), &scene);
-    provenance.parameters["threads"] = setup.threads;
-    provenance.parameters["neighbor_skin"] = setup.neighbor_skin;
-    write_impact(tool.output(), engine, setup, provenance);
-    if (snapshots) snapshots->finish();
+    cli::StderrProgress progress("simulate");
+    request.progress = progress.callback();
+    const SimulateReport r = run_simulate(scene, request);
     const double seconds = cli::seconds_since(start);
-    const auto m = static_cast<double>(engine.bond_pairs().size() / 2);
+    const auto m = static_cast<double>(r.bonds);
     char text[512];
     std::snprintf(text, sizeof text,
                   "%s steps of %.3g s, broken bonds %s tension / %s compression / %s shear of %s, energy error "
                   "%.2g, %.1f s (%.3g bond-steps/s)",
-                  thousands(engine.steps()).c_str(), engine.time_step(),
-                  thousands(engine.broken(ebpm::FailureMode::tension)).c_str(),
-                  thousands(engine.broken(ebpm::FailureMode::compression)).c_str(),
-                  thousands(engine.broken(ebpm::FailureMode::shear)).c_str(),
-                  thousands(static_cast<std::int64_t>(m)).c_str(), engine.max_energy_error(), seconds,
-                  m * static_cast<double>(engine.steps()) / seconds);
+                  thousands(r.steps).c_str(), r.time_step, thousands(r.broken_tension).c_str(),
+                  thousands(r.broken_compression).c_str(), thousands(r.broken_shear).c_str(),
+                  thousands(r.bonds).c_str(), r.max_energy_error, seconds, m * static_cast<double>(r.steps) / seconds);
     cli::summary("simulate", text);
   });
 }

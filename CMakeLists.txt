@@ -17,6 +17,9 @@ option(DEMBREAK_BENCHMARKS "Build the Google Benchmark kernels in bench/" ON)
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast)
 # sqrt as one instruction (no errno; dembreak never reads errno). IEEE results are unchanged.
 add_compile_options(-fno-math-errno)
+# No fused multiply-add contraction: the bond kernel runs on AVX-512, AVX2 or SSE2 (target clones,
+# lib/sim/bond_kernel.cpp) and must round identically on each, so results do not depend on the CPU.
+add_compile_options(-ffp-contract=off)
 if(DEMBREAK_WERROR)
   add_compile_options(-Werror)
 endif()

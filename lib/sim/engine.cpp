@@ -124,30 +124,14 @@ Engine::Engine(const EngineConfig& config, const TimeStepBounds& bounds, Particl
   }
 
   // Bonds.
+  bonds_ = make_bond_state(bonds);
   bond_pairs_ = std::move(bonds.pairs);
   bond_radius_ = std::move(bonds.radius);
   bond_length_ = std::move(bonds.length);
-  ba_ = std::move(bonds.a);
-  bb_ = std::move(bonds.b);
-  stiffness_ = std::move(bonds.stiffness);
-  strength_ = std::move(bonds.strength);
-  frame_x_.resize(m);
-  frame_y_.resize(m);
-  for (std::size_t b = 0; b < m; ++b) {
-    frame_x_[b] = bonds.frame[b].x;
-    frame_y_[b] = bonds.frame[b].y;
-  }
-  load_.assign(m, Dof12{});
-  fa_.assign(m, Vec3::Zero());
-  ma_ = fb_ = mb_ = fa_;
-  intact_.assign(m, 1);
   mode_.assign(m, 0);
-  broke_now_.assign(m, 0);
   break_time_.assign(m, std::numeric_limits<double>::quiet_NaN());
-  break_energy_.assign(m, 0.0);
-  ratio_.assign(m, 0.0);
   // Per-particle bond lists, in bond order: the fixed summation order of the gather.
-  build_adjacency(n, ba_, bb_, bond_adj_start_, bond_adj_);
+  build_adjacency(n, bonds_.a, bonds_.b, bond_adj_start_, bond_adj_);
 
   dt_ = config.time_step_factor * bounds_.critical();
   steps_planned_ = static_cast<std::int64_t>(std::ceil(run_.end_time / dt_ - 1e-9));
@@ -170,7 +154,7 @@ double Engine::wall_force(std::size_t k) const {
 }
 
 SnapshotView Engine::snapshot_view() const {
-  return SnapshotView{time_, step_, x_, v_, w_, r_, bond_pairs_, intact_, mode_, ratio_};
+  return SnapshotView{time_, step_, x_, v_, w_, r_, bond_pairs_, bonds_.intact, mode_, bonds_.ratio};
 }
 
 void Engine::kick_drift() {
@@ -242,7 +226,7 @@ void Engine::rebuild_pairs() {
       bool bonded = false;
       for (std::uint32_t e = bond_adj_start_[i]; e < bond_adj_start_[i + 1]; ++e) {
         const std::uint32_t b = bond_adj_[e] >> 1;
-        if (intact_[b] && (ba_[b] == j || bb_[b] == j)) {
+        if (bonds_.intact[b] && (bonds_.a[b] == j || bonds_.b[b] == j)) {
           bonded = true;
           break;
         }
@@ -306,66 +290,51 @@ void Engine::rebuild_wall_lists(double t) {
 }
 
 void Engine::bond_kernel() {
-  const double dt = dt_, t_new = time_ + dt_;
-  const auto m = static_cast<std::ptrdiff_t>(ba_.size());
-#pragma omp parallel for schedule(static) num_threads(run_.threads) if (m >= run_.parallel_min)
-  for (std::ptrdiff_t b = 0; b < m; ++b) {
-    if (!intact_[b]) continue;
-    const std::uint32_t i = ba_[b], j = bb_[b];
-    ebpm::Frame frame{frame_x_[b], frame_y_[b]};
-    Dof12& F = load_[b];
-    const Dof12 du = ebpm::advance(stiffness_[b], frame, F, (x_[j] - x_[i]).normalized(), dt * v_[i], dt * v_[j],
-                                   dt * w_[i], dt * w_[j]);
-    frame_x_[b] = frame.x;
-    frame_y_[b] = frame.y;
-    // Failure (Eqs 9–13), evaluated on F(t + Δt).
-    double ratio = 0;
-    const FailureMode mode = ebpm::failure(ebpm::stresses(stiffness_[b], F), strength_[b], &ratio);
-    ratio_[b] = ratio;
-    if (mode != FailureMode::intact) {
-      broke_now_[b] = 1;
-      mode_[b] = static_cast<std::int8_t>(mode);
-      break_time_[b] = t_new;
-      // The energy the bond held when its load was last applied (mid-step: velocity Verlet
-      // applies F(t) for the first half-kick and, the bond being broken, no F(t+Δt) for the
-      // second): U(t) + ½ F(t)·Δu = U(t+Δt) − ½ F(t+Δt)·Δu. Booking U(t+Δt) instead leaves a
-      // first-order energy error at every break.
-      double half_work = 0;
-      for (std::size_t q = 0; q < 12; ++q) half_work += F[q] * du[q];
-      break_energy_[b] = ebpm::strain_energy(stiffness_[b], F) - 0.5 * half_work;
-      fa_[b].setZero();
-      ma_[b].setZero();
-      fb_[b].setZero();
-      mb_[b].setZero();
-      continue;
-    }
-    const ebpm::EndLoads loads = ebpm::end_loads(frame, F);
-    fa_[b] = loads.force_a;
-    ma_[b] = loads.moment_a;
-    fb_[b] = loads.force_b;
-    mb_[b] = loads.moment_b;
+  // Chunks of bonds, each advanced lane-parallel; chunks are independent, so the split between
+  // threads does not change a result.
+  constexpr std::size_t chunk = 1024;
+  const std::size_t m = bonds_.size();
+  const auto chunks = static_cast<std::ptrdiff_t>((m + chunk - 1) / chunk);
+  const bool parallel = static_cast<std::ptrdiff_t>(m) >= run_.parallel_min;
+#pragma omp parallel for schedule(static) num_threads(run_.threads) if (parallel)
+  for (std::ptrdiff_t c = 0; c < chunks; ++c) {
+    const auto begin = static_cast<std::size_t>(c) * chunk;
+    advance_bonds(bonds_, begin, std::min(m, begin + chunk), x_, v_, w_, dt_);
   }
 }
 
 void Engine::process_breaks() {
-  // Serial, in bond order: the contact list, the counts and the energy bank stay deterministic.
+  // Serial, in bond order: the bonds the lanes left to the scalar path, then the breaks; the
+  // contact list, the counts and the energy bank stay deterministic.
+  const double t_new = time_ + dt_;
   bool any = false;
-  for (std::size_t b = 0; b < broke_now_.size(); ++b) {
-    if (!broke_now_[b]) continue;
-    broke_now_[b] = 0;
-    intact_[b] = 0;
+  for (std::size_t b = 0; b < bonds_.size(); ++b) {
+    // The lanes give a bond they left to the scalar path ratio +inf: one test finds both kinds.
+    if (!(bonds_.ratio[b] >= 1) || bonds_.alive[b] == 0.0) continue;  // intact (NaN too), or broken before
+    if (!(std::abs(bonds_.spin[b]) < kLaneSpinLimit)) {
+      advance_bond_scalar(bonds_, b, x_, v_, w_, dt_);
+      if (!(bonds_.ratio[b] >= 1)) continue;
+    }
+    const FailureMode mode = ebpm::failure(ebpm::stresses(bonds_.stiffness[b], bonds_.load(b)), bonds_.strength(b));
+    bonds_.set_broken(b);
     any = true;
-    ++broken_[mode_[b]];
-    const std::uint32_t i = ba_[b], j = bb_[b];
-    // The bond's strain energy is lost; the contact the pair starts with (ξ_t = 0) keeps the
-    // elastic energy of its overlap (docs/physics.md "Energy bookkeeping").
+    mode_[b] = static_cast<std::int8_t>(mode);
+    ++broken_[static_cast<int>(mode)];
+    break_time_[b] = t_new;
+    const std::uint32_t i = bonds_.a[b], j = bonds_.b[b];
+    // The energy the bond held when its load was last applied (mid-step: velocity Verlet applies
+    // F(t) for the first half-kick and, the bond being broken, no F(t+Δt) for the second):
+    // U(t) + ½ F(t)·Δu = U(t+Δt) − ½ F(t+Δt)·Δu. Booking U(t+Δt) instead leaves a first-order
+    // energy error at every break. It is lost; the contact the pair starts with (ξ_t = 0) keeps
+    // the elastic energy of its overlap (docs/physics.md "Energy bookkeeping").
+    const double break_energy = ebpm::strain_energy(bonds_.stiffness[b], bonds_.load(b)) - 0.5 * bonds_.half_work[b];
     double contact_energy = 0;
     const double overlap = r_[i] + r_[j] - (x_[j] - x_[i]).norm();
     hm::Pair p = pp_;
     p.R_star = r_[i] * r_[j] / (r_[i] + r_[j]);
     if (overlap > 0) contact_energy = hm::normal_energy(p, overlap);
-    dissipated_bank_ += break_energy_[b] - contact_energy;
-    load_[b] = Dof12{};
+    dissipated_bank_ += break_energy - contact_energy;
+    bonds_.set_load(b, Dof12{});
     ci_.push_back(std::min(i, j));
     cj_.push_back(std::max(i, j));
     xi_.push_back(Vec3::Zero());
@@ -519,14 +488,15 @@ void Engine::gather_kick(bool kick, double increment_dt) {
 #pragma omp parallel for schedule(static) num_threads(run_.threads) reduction(|| : bad) if (n >= run_.parallel_min)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+    const BondState& B = bonds_;
     for (std::uint32_t e = bond_adj_start_[i]; e < bond_adj_start_[i + 1]; ++e) {
       const std::uint32_t b = bond_adj_[e] >> 1;
-      if (bond_adj_[e] & 1) {
-        f += fb_[b];
-        t += mb_[b];
+      if (bond_adj_[e] & 1) {  // β: the force −F_α (exactly), the moment M_β
+        f -= Vec3(B.oa_f0[b], B.oa_f1[b], B.oa_f2[b]);
+        t += Vec3(B.ob_m0[b], B.ob_m1[b], B.ob_m2[b]);
       } else {
-        f += fa_[b];
-        t += ma_[b];
+        f += Vec3(B.oa_f0[b], B.oa_f1[b], B.oa_f2[b]);
+        t += Vec3(B.oa_m0[b], B.oa_m1[b], B.oa_m2[b]);
       }
     }
     double diss = 0;
@@ -583,8 +553,8 @@ void Engine::sample(bool check) {
   e.kinetic = deterministic_sum<double>(n, th, [&](std::size_t i) {
     return 0.5 * m_[i] * v_[i].squaredNorm() + 0.5 * inertia_[i] * w_[i].squaredNorm();
   });
-  e.bond = deterministic_sum<double>(ba_.size(), th, [&](std::size_t b) {
-    return intact_[b] ? ebpm::strain_energy(stiffness_[b], load_[b]) : 0.0;
+  e.bond = deterministic_sum<double>(bonds_.size(), th, [&](std::size_t b) {
+    return bonds_.intact[b] ? ebpm::strain_energy(bonds_.stiffness[b], bonds_.load(b)) : 0.0;
   });
   e.contact = deterministic_sum<double>(energy_c_.size(), th, [&](std::size_t k) { return energy_c_[k]; }) +
               deterministic_sum<double>(wall_energy_.size(), th, [&](std::size_t s) { return wall_energy_[s]; });

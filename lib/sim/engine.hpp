@@ -27,6 +27,7 @@
 #include "physics/time_step.hpp"
 #include "sim/energy_ledger.hpp"
 #include "sim/abort_policy.hpp"
+#include "sim/bond_kernel.hpp"
 #include "sim/model.hpp"
 #include "sim/neighbors.hpp"
 #include "sim/wall.hpp"
@@ -126,10 +127,10 @@ class Engine {
   const std::vector<std::int64_t>& bond_pairs() const { return bond_pairs_; }
   const std::vector<double>& bond_radius() const { return bond_radius_; }
   const std::vector<double>& bond_length() const { return bond_length_; }
-  const std::vector<std::uint8_t>& intact() const { return intact_; }
+  const std::vector<std::uint8_t>& intact() const { return bonds_.intact; }
   const std::vector<std::int8_t>& failure_mode() const { return mode_; }
   const std::vector<double>& break_time() const { return break_time_; }
-  const std::vector<double>& stress_ratio() const { return ratio_; }
+  const std::vector<double>& stress_ratio() const { return bonds_.ratio; }
   const std::vector<EnergySample>& energy() const { return ledger_.samples(); }
   const std::vector<HistorySample>& history() const { return history_; }
   std::int64_t broken(FailureMode mode) const { return broken_[static_cast<int>(mode)]; }
@@ -137,8 +138,8 @@ class Engine {
   double max_energy_error() const { return ledger_.max_error(); }
   std::int64_t neighbor_rebuilds() const { return rebuilds_; }
   /// The bond's end loads F = K u in local components (Eq. 6), for tests.
-  const ebpm::Dof12& bond_load(std::size_t b) const { return load_[b]; }
-  const ebpm::Stiffness& bond_stiffness(std::size_t b) const { return stiffness_[b]; }
+  ebpm::Dof12 bond_load(std::size_t b) const { return bonds_.load(b); }
+  const ebpm::Stiffness& bond_stiffness(std::size_t b) const { return bonds_.stiffness[b]; }
   /// Total force and torque on each particle at the current time.
   const Vec3Array& force() const { return f_; }
   const Vec3Array& torque() const { return t_; }
@@ -179,19 +180,12 @@ class Engine {
   Vec3 gravity_ = Vec3::Zero();
   bool nonfinite_ = false;
 
-  // Bonds.
+  // Bonds: the kernel's structure of arrays (sim/bond_kernel.hpp), in bond order.
+  BondState bonds_;
   std::vector<std::int64_t> bond_pairs_;
   std::vector<double> bond_radius_, bond_length_;
-  std::vector<std::uint32_t> ba_, bb_;
-  std::vector<ebpm::Stiffness> stiffness_;
-  std::vector<ebpm::Strengths> strength_;
-  std::vector<Vec3> frame_x_, frame_y_;
-  std::vector<ebpm::Dof12> load_;  // F = K u in local components
-  std::vector<Vec3> fa_, ma_, fb_, mb_;  // global loads on A and B this step
-  std::vector<std::uint8_t> intact_;
   std::vector<std::int8_t> mode_;
-  std::vector<std::uint8_t> broke_now_;
-  std::vector<double> break_time_, ratio_, break_energy_;
+  std::vector<double> break_time_;
   std::vector<std::uint32_t> bond_adj_start_, bond_adj_;  // per particle: bond index × 2 + side
   std::int64_t broken_[failure_mode_count] = {0, 0, 0, 0};
   double dissipated_bank_ = 0;  // energy of broken bonds minus their contacts' initial energy

@@ -1,0 +1,360 @@
+#include "sim/bond_kernel.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace dembreak {
+
+using ebpm::Dof12;
+
+ebpm::Dof12 BondState::load(std::size_t k) const {
+  return {fa0[k], fa1[k], fa2[k], ma0[k], ma1[k], ma2[k], -fa0[k], -fa1[k], -fa2[k], -ma0[k], mb1[k], mb2[k]};
+}
+
+void BondState::set_load(std::size_t k, const Dof12& F) {
+  fa0[k] = F[0];
+  fa1[k] = F[1];
+  fa2[k] = F[2];
+  ma0[k] = F[3];
+  ma1[k] = F[4];
+  ma2[k] = F[5];
+  mb1[k] = F[10];
+  mb2[k] = F[11];
+}
+
+BondState make_bond_state(const BondSet& bonds) {
+  const std::size_t m = bonds.size();
+  BondState s;
+  s.a = bonds.a;
+  s.b = bonds.b;
+  s.stiffness = bonds.stiffness;
+  for (auto* v : {&s.area, &s.radius, &s.inertia, &s.axial, &s.torsional, &s.kb_a, &s.kb_b, &s.kb_c, &s.kb_d,
+                  &s.s_tensile, &s.s_compressive, &s.s_shear, &s.fx0, &s.fx1, &s.fx2, &s.fy0, &s.fy1, &s.fy2})
+    v->resize(m);
+  for (auto* v : {&s.fa0, &s.fa1, &s.fa2, &s.ma0, &s.ma1, &s.ma2, &s.mb1, &s.mb2, &s.oa_f0, &s.oa_f1, &s.oa_f2,
+                  &s.oa_m0, &s.oa_m1, &s.oa_m2, &s.ob_m0, &s.ob_m1, &s.ob_m2, &s.ratio, &s.half_work, &s.spin})
+    v->assign(m, 0.0);
+  s.intact.assign(m, 1);
+  s.alive.assign(m, 1.0);
+  for (std::size_t k = 0; k < m; ++k) {
+    const ebpm::Stiffness& K = bonds.stiffness[k];
+    s.area[k] = K.area;
+    s.radius[k] = K.radius;
+    s.inertia[k] = K.inertia;
+    s.axial[k] = K.axial;
+    s.torsional[k] = K.torsional;
+    // The bending entries exactly as ebpm::load_increment forms them.
+    const double L = K.length, phi = K.phi, sb = K.bend;
+    s.kb_a[k] = 12 * sb;
+    s.kb_b[k] = 6 * sb * L;
+    s.kb_c[k] = (4 + phi) * sb * L * L;
+    s.kb_d[k] = (2 - phi) * sb * L * L;
+    s.s_tensile[k] = bonds.strength[k].tensile;
+    s.s_compressive[k] = bonds.strength[k].compressive;
+    s.s_shear[k] = bonds.strength[k].shear;
+    const ebpm::Frame& f = bonds.frame[k];
+    s.fx0[k] = f.x[0];
+    s.fx1[k] = f.x[1];
+    s.fx2[k] = f.x[2];
+    s.fy0[k] = f.y[0];
+    s.fy1[k] = f.y[1];
+    s.fy2[k] = f.y[2];
+  }
+  return s;
+}
+
+namespace {
+// Eigen's order for a 3-vector dot product or squared norm, (a0 b0 + a1 b1) + a2 b2 (one packet
+// of two, then the third term), which the scalar EBPM code gets through Eigen.
+inline double dot3(double a0, double a1, double a2, double b0, double b1, double b2) {
+  return (a0 * b0 + a1 * b1) + a2 * b2;
+}
+
+/// ebpm::carry on components, with the series for cos and sin (the caller has checked
+/// |spin| < 1e-2 or flagged the bond): y carried from axis a to axis b and spun by `spin`.
+inline void carry3(double y0, double y1, double y2, double a0, double a1, double a2, double b0, double b1, double b2,
+                   double spin, double& o0, double& o1, double& o2) {
+  const double q = dot3(b0, b1, b2, y0, y1, y2) / (1 + dot3(a0, a1, a2, b0, b1, b2));
+  double r0 = y0 - q * (a0 + b0), r1 = y1 - q * (a1 + b1), r2 = y2 - q * (a2 + b2);
+  const double s2 = spin * spin;
+  const double c = 1 - s2 / 2 + s2 * s2 / 24;
+  const double sn = spin * (1 - s2 / 6 + s2 * s2 / 120);
+  const double c0 = b1 * r2 - b2 * r1, c1 = b2 * r0 - b0 * r2, c2 = b0 * r1 - b1 * r0;  // b × r
+  const bool spun = spin != 0;
+  r0 = spun ? c * r0 + sn * c0 : r0;
+  r1 = spun ? c * r1 + sn * c1 : r1;
+  r2 = spun ? c * r2 + sn * c2 : r2;
+  const double rb = dot3(r0, r1, r2, b0, b1, b2);
+  r0 -= rb * b0;
+  r1 -= rb * b1;
+  r2 -= rb * b2;
+  const double n2 = dot3(r0, r1, r2, r0, r1, r2), n = std::sqrt(n2);
+  const double q0 = r0 / n, q1 = r1 / n, q2 = r2 / n;  // computed always: no branch in the lanes
+  o0 = n2 > 0 ? q0 : r0;
+  o1 = n2 > 0 ? q1 : r1;
+  o2 = n2 > 0 ? q2 : r2;
+}
+}  // namespace
+
+// One bond per lane; every store is a select, so the loops have no branch. See the header for why
+// the result equals advance_bond_scalar bit for bit. A block of bonds goes through four loops:
+// a scalar one that gathers the particle data into contiguous scratch (the lanes then load
+// vectors: no gather instructions, slow or missing on many CPUs), then three lane-parallel
+// passes, split where few values cross, so that the vector registers suffice (one pass spilled
+// a third of its instructions to the stack with AVX2's 16 registers).
+namespace {
+constexpr std::size_t kBlock = 128;
+struct Scratch {
+  double d0[kBlock], d1[kBlock], d2[kBlock];  // x_β − x_α
+  double va0[kBlock], va1[kBlock], va2[kBlock], vb0[kBlock], vb1[kBlock], vb2[kBlock];
+  double wa0[kBlock], wa1[kBlock], wa2[kBlock], wb0[kBlock], wb1[kBlock], wb2[kBlock];
+  double n0[kBlock], n1[kBlock], n2[kBlock];  // the new axis
+  double m0[kBlock], m1[kBlock], m2[kBlock];  // the mid-step axis
+  double y0[kBlock], y1[kBlock], y2[kBlock];  // ŷ at mid-step
+  double u[12][kBlock];                       // Δu in the mid-step frame
+};
+}  // namespace
+
+__attribute__((target_clones("avx512f", "avx2", "default"))) void advance_bonds(
+    BondState& s, std::size_t begin, std::size_t end, const Vec3Array& x, const Vec3Array& v, const Vec3Array& w,
+    double dt) {
+  const double* __restrict X = x.data()->data();
+  const double* __restrict V = v.data()->data();
+  const double* __restrict W = w.data()->data();
+  const std::uint32_t* __restrict ia = s.a.data();
+  const std::uint32_t* __restrict ib = s.b.data();
+  const double *__restrict area = s.area.data(), *__restrict radius = s.radius.data(),
+               *__restrict inertia = s.inertia.data(), *__restrict axial = s.axial.data(),
+               *__restrict torsional = s.torsional.data(), *__restrict ka = s.kb_a.data(),
+               *__restrict kb = s.kb_b.data(), *__restrict kc = s.kb_c.data(), *__restrict kd = s.kb_d.data(),
+               *__restrict st = s.s_tensile.data(), *__restrict sc = s.s_compressive.data(),
+               *__restrict ss = s.s_shear.data();
+  double *__restrict fx0 = s.fx0.data(), *__restrict fx1 = s.fx1.data(), *__restrict fx2 = s.fx2.data(),
+         *__restrict fy0 = s.fy0.data(), *__restrict fy1 = s.fy1.data(), *__restrict fy2 = s.fy2.data();
+  double *__restrict FA0 = s.fa0.data(), *__restrict FA1 = s.fa1.data(), *__restrict FA2 = s.fa2.data(),
+         *__restrict MA0 = s.ma0.data(), *__restrict MA1 = s.ma1.data(), *__restrict MA2 = s.ma2.data(),
+         *__restrict MB1 = s.mb1.data(), *__restrict MB2 = s.mb2.data();
+  double *__restrict of0 = s.oa_f0.data(), *__restrict of1 = s.oa_f1.data(), *__restrict of2 = s.oa_f2.data(),
+         *__restrict om0 = s.oa_m0.data(), *__restrict om1 = s.oa_m1.data(), *__restrict om2 = s.oa_m2.data(),
+         *__restrict on0 = s.ob_m0.data(), *__restrict on1 = s.ob_m1.data(), *__restrict on2 = s.ob_m2.data();
+  double* __restrict ratio = s.ratio.data();
+  double* __restrict half_work = s.half_work.data();
+  const double* __restrict alive = s.alive.data();
+  double* __restrict spin = s.spin.data();
+  Scratch g;
+
+  for (std::size_t block = begin; block < end; block += kBlock) {
+    const std::size_t count = std::min(kBlock, end - block);
+    double* __restrict u[12];
+    for (int q = 0; q < 12; ++q) u[q] = g.u[q];
+    for (std::size_t l = 0; l < count; ++l) {
+      const std::size_t i = 3 * static_cast<std::size_t>(ia[block + l]);
+      const std::size_t j = 3 * static_cast<std::size_t>(ib[block + l]);
+      g.d0[l] = X[j] - X[i];
+      g.d1[l] = X[j + 1] - X[i + 1];
+      g.d2[l] = X[j + 2] - X[i + 2];
+      g.va0[l] = V[i];
+      g.va1[l] = V[i + 1];
+      g.va2[l] = V[i + 2];
+      g.vb0[l] = V[j];
+      g.vb1[l] = V[j + 1];
+      g.vb2[l] = V[j + 2];
+      g.wa0[l] = W[i];
+      g.wa1[l] = W[i + 1];
+      g.wa2[l] = W[i + 2];
+      g.wb0[l] = W[j];
+      g.wb1[l] = W[j + 1];
+      g.wb2[l] = W[j + 2];
+    }
+
+    // Pass 1 (ebpm::advance, first half): the new axis x̂ = normalise(x_β − x_α), the mid-step
+    // axis, the half spin, ŷ carried to mid-step, ẑ_mid, and Δu = (Δd, Δθ) of both ends
+    // (Δd = Δt v, Δθ = Δt ω at half-step) in that frame.
+#pragma omp simd
+    for (std::size_t l = 0; l < count; ++l) {
+      const std::size_t k = block + l;
+      const double d0 = g.d0[l], d1 = g.d1[l], d2 = g.d2[l];
+      const double dn2 = dot3(d0, d1, d2, d0, d1, d2), dn = std::sqrt(dn2);
+      const double dq0 = d0 / dn, dq1 = d1 / dn, dq2 = d2 / dn;
+      const double n0 = dn2 > 0 ? dq0 : d0, n1 = dn2 > 0 ? dq1 : d1, n2 = dn2 > 0 ? dq2 : d2;
+      const double x0 = fx0[k], x1 = fx1[k], x2 = fx2[k];
+      const double s0 = x0 + n0, s1 = x1 + n1, s2 = x2 + n2;
+      const double sn2 = dot3(s0, s1, s2, s0, s1, s2), sn = std::sqrt(sn2);
+      const double sq0 = s0 / sn, sq1 = s1 / sn, sq2 = s2 / sn;
+      const double m0 = sn2 > 0 ? sq0 : s0, m1 = sn2 > 0 ? sq1 : s1, m2 = sn2 > 0 ? sq2 : s2;
+      const double ta0 = dt * g.wa0[l], ta1 = dt * g.wa1[l], ta2 = dt * g.wa2[l];
+      const double tb0 = dt * g.wb0[l], tb1 = dt * g.wb1[l], tb2 = dt * g.wb2[l];
+      const double half = 0.5 * (0.5 * dot3(ta0 + tb0, ta1 + tb1, ta2 + tb2, m0, m1, m2));
+      double y0, y1, y2;
+      carry3(fy0[k], fy1[k], fy2[k], x0, x1, x2, m0, m1, m2, half, y0, y1, y2);
+      const double z0 = m1 * y2 - m2 * y1, z1 = m2 * y0 - m0 * y2, z2 = m0 * y1 - m1 * y0;
+      const double pa0 = dt * g.va0[l], pa1 = dt * g.va1[l], pa2 = dt * g.va2[l];
+      const double pb0 = dt * g.vb0[l], pb1 = dt * g.vb1[l], pb2 = dt * g.vb2[l];
+      u[0][l] = dot3(pa0, pa1, pa2, m0, m1, m2);
+      u[1][l] = dot3(pa0, pa1, pa2, y0, y1, y2);
+      u[2][l] = dot3(pa0, pa1, pa2, z0, z1, z2);
+      u[3][l] = dot3(ta0, ta1, ta2, m0, m1, m2);
+      u[4][l] = dot3(ta0, ta1, ta2, y0, y1, y2);
+      u[5][l] = dot3(ta0, ta1, ta2, z0, z1, z2);
+      u[6][l] = dot3(pb0, pb1, pb2, m0, m1, m2);
+      u[7][l] = dot3(pb0, pb1, pb2, y0, y1, y2);
+      u[8][l] = dot3(pb0, pb1, pb2, z0, z1, z2);
+      u[9][l] = dot3(tb0, tb1, tb2, m0, m1, m2);
+      u[10][l] = dot3(tb0, tb1, tb2, y0, y1, y2);
+      u[11][l] = dot3(tb0, tb1, tb2, z0, z1, z2);
+      g.n0[l] = n0;
+      g.n1[l] = n1;
+      g.n2[l] = n2;
+      g.m0[l] = m0;
+      g.m1[l] = m1;
+      g.m2[l] = m2;
+      g.y0[l] = y0;
+      g.y1[l] = y1;
+      g.y2[l] = y2;
+      spin[k] = half;
+    }
+
+    // Pass 2 (ebpm::advance, second half): F += K Δu (Eq. 6, ebpm::load_increment), Σ F·Δu in
+    // ebpm's component order, and the frame carried on to the new axis with the other half of
+    // the spin. Written for a live bond whose spin the series covers; the others keep theirs.
+#pragma omp simd
+    for (std::size_t l = 0; l < count; ++l) {
+      const std::size_t k = block + l;
+      const double half = spin[k];
+      const bool adv = (alive[k] != 0.0) & (std::abs(half) < kLaneSpinLimit);  // & not &&: lane masks
+      const double u0 = u[0][l], u1 = u[1][l], u2 = u[2][l], u3 = u[3][l], u4 = u[4][l], u5 = u[5][l];
+      const double u6 = u[6][l], u7 = u[7][l], u8 = u[8][l], u9 = u[9][l], u10 = u[10][l], u11 = u[11][l];
+      const double fx = axial[k] * (u0 - u6), mx = torsional[k] * (u3 - u9);
+      const double dy = u1 - u7, dz = u2 - u8;
+      const double fy = ka[k] * dy + kb[k] * (u5 + u11), fz = ka[k] * dz - kb[k] * (u4 + u10);
+      const double oF0 = FA0[k], oF1 = FA1[k], oF2 = FA2[k], oF3 = MA0[k], oF4 = MA1[k], oF5 = MA2[k],
+                   oF10 = MB1[k], oF11 = MB2[k];
+      const double F0 = oF0 + fx, F1 = oF1 + fy, F2 = oF2 + fz, F3 = oF3 + mx;
+      const double F4 = oF4 + (-kb[k] * dz + kc[k] * u4 + kd[k] * u10);
+      const double F5 = oF5 + (kb[k] * dy + kc[k] * u5 + kd[k] * u11);
+      const double F10 = oF10 + (-kb[k] * dz + kd[k] * u4 + kc[k] * u10);
+      const double F11 = oF11 + (kb[k] * dy + kd[k] * u5 + kc[k] * u11);
+      double hw = 0;
+      hw += F0 * u0;
+      hw += F1 * u1;
+      hw += F2 * u2;
+      hw += F3 * u3;
+      hw += F4 * u4;
+      hw += F5 * u5;
+      hw += -F0 * u6;
+      hw += -F1 * u7;
+      hw += -F2 * u8;
+      hw += -F3 * u9;
+      hw += F10 * u10;
+      hw += F11 * u11;
+      double e0, e1, e2;
+      carry3(g.y0[l], g.y1[l], g.y2[l], g.m0[l], g.m1[l], g.m2[l], g.n0[l], g.n1[l], g.n2[l], half, e0, e1, e2);
+      const double ohw = half_work[k], ox0 = fx0[k], ox1 = fx1[k], ox2 = fx2[k], oy0 = fy0[k], oy1 = fy1[k],
+                   oy2 = fy2[k];
+      FA0[k] = adv ? F0 : oF0;
+      FA1[k] = adv ? F1 : oF1;
+      FA2[k] = adv ? F2 : oF2;
+      MA0[k] = adv ? F3 : oF3;
+      MA1[k] = adv ? F4 : oF4;
+      MA2[k] = adv ? F5 : oF5;
+      MB1[k] = adv ? F10 : oF10;
+      MB2[k] = adv ? F11 : oF11;
+      half_work[k] = adv ? hw : ohw;
+      fx0[k] = adv ? g.n0[l] : ox0;
+      fx1[k] = adv ? g.n1[l] : ox1;
+      fx2[k] = adv ? g.n2[l] : ox2;
+      fy0[k] = adv ? e0 : oy0;
+      fy1[k] = adv ? e1 : oy1;
+      fy2[k] = adv ? e2 : oy2;
+    }
+
+    // Pass 3: stresses (Eqs 9–13, ebpm::stresses), the failure check (ebpm::failure) on
+    // F(t+Δt), and the global end loads (ebpm::end_loads) in the new frame x̂, ŷ, ẑ = x̂ × ŷ.
+    // A bond left for the scalar path gets ratio +inf, so that one test (ratio ≥ 1) finds both
+    // it and a breaking bond; a broken bond holds no load.
+#pragma omp simd
+    for (std::size_t l = 0; l < count; ++l) {
+      const std::size_t k = block + l;
+      const bool live = alive[k] != 0.0;
+      const bool flagged = live & !(std::abs(spin[k]) < kLaneSpinLimit);
+      const bool adv = live & !flagged;
+      const double F0 = FA0[k], F1 = FA1[k], F2 = FA2[k], F3 = MA0[k], F4 = MA1[k], F5 = MA2[k], F10 = MB1[k],
+                   F11 = MB2[k];
+      const double ax = -F0 / area[k];
+      const double bend_a = radius[k] * std::sqrt(F4 * F4 + F5 * F5) / inertia[k];
+      const double bend_b = radius[k] * std::sqrt(F10 * F10 + F11 * F11) / inertia[k];
+      const double bend = bend_a < bend_b ? bend_b : bend_a;
+      const double tension = ax + bend, compression = bend - ax;
+      const double shear =
+          std::abs(F3) * radius[k] / (2 * inertia[k]) + 4 * std::sqrt(F1 * F1 + F2 * F2) / (3 * area[k]);
+      const double rt = tension / st[k], rc = compression / sc[k], rs = shear / ss[k];
+      double worst = rt;
+      worst = worst < rc ? rc : worst;
+      worst = worst < rs ? rs : worst;
+      const bool loads = adv & !(worst >= 1);
+      const double n0 = fx0[k], n1 = fx1[k], n2 = fx2[k], e0 = fy0[k], e1 = fy1[k], e2 = fy2[k];
+      const double c0 = n1 * e2 - n2 * e1, c1 = n2 * e0 - n0 * e2, c2 = n0 * e1 - n1 * e0;
+      const double g0 = -((F0 * n0 + F1 * e0) + F2 * c0), g1 = -((F0 * n1 + F1 * e1) + F2 * c1),
+                   g2 = -((F0 * n2 + F1 * e2) + F2 * c2);
+      const double h0 = -((F3 * n0 + F4 * e0) + F5 * c0), h1 = -((F3 * n1 + F4 * e1) + F5 * c1),
+                   h2 = -((F3 * n2 + F4 * e2) + F5 * c2);
+      const double q0 = -((-F3 * n0 + F10 * e0) + F11 * c0), q1 = -((-F3 * n1 + F10 * e1) + F11 * c1),
+                   q2 = -((-F3 * n2 + F10 * e2) + F11 * c2);
+      const double ora = ratio[k];
+      const double og0 = of0[k], og1 = of1[k], og2 = of2[k], oh0 = om0[k], oh1 = om1[k], oh2 = om2[k],
+                   oq0 = on0[k], oq1 = on1[k], oq2 = on2[k];
+      ratio[k] = adv ? worst : flagged ? std::numeric_limits<double>::infinity() : ora;
+      of0[k] = loads ? g0 : flagged ? og0 : 0.0;
+      of1[k] = loads ? g1 : flagged ? og1 : 0.0;
+      of2[k] = loads ? g2 : flagged ? og2 : 0.0;
+      om0[k] = loads ? h0 : flagged ? oh0 : 0.0;
+      om1[k] = loads ? h1 : flagged ? oh1 : 0.0;
+      om2[k] = loads ? h2 : flagged ? oh2 : 0.0;
+      on0[k] = loads ? q0 : flagged ? oq0 : 0.0;
+      on1[k] = loads ? q1 : flagged ? oq1 : 0.0;
+      on2[k] = loads ? q2 : flagged ? oq2 : 0.0;
+    }
+  }
+}
+
+void advance_bond_scalar(BondState& s, std::size_t k, const Vec3Array& x, const Vec3Array& v, const Vec3Array& w,
+                         double dt) {
+  if (!s.alive[k]) return;
+  const std::uint32_t i = s.a[k], j = s.b[k];
+  ebpm::Frame frame = s.frame(k);
+  Dof12 F = s.load(k);
+  const Dof12 du =
+      ebpm::advance(s.stiffness[k], frame, F, (x[j] - x[i]).normalized(), dt * v[i], dt * v[j], dt * w[i], dt * w[j]);
+  s.fx0[k] = frame.x[0];
+  s.fx1[k] = frame.x[1];
+  s.fx2[k] = frame.x[2];
+  s.fy0[k] = frame.y[0];
+  s.fy1[k] = frame.y[1];
+  s.fy2[k] = frame.y[2];
+  s.set_load(k, F);
+  double ratio = 0;
+  const FailureMode mode = ebpm::failure(ebpm::stresses(s.stiffness[k], F), s.strength(k), &ratio);
+  s.ratio[k] = ratio;
+  double hw = 0;
+  for (std::size_t q = 0; q < 12; ++q) hw += F[q] * du[q];
+  s.half_work[k] = hw;
+  if (mode != FailureMode::intact) {
+    s.oa_f0[k] = s.oa_f1[k] = s.oa_f2[k] = 0;
+    s.oa_m0[k] = s.oa_m1[k] = s.oa_m2[k] = 0;
+    s.ob_m0[k] = s.ob_m1[k] = s.ob_m2[k] = 0;
+    return;
+  }
+  const ebpm::EndLoads loads = ebpm::end_loads(frame, F);
+  s.oa_f0[k] = loads.force_a[0];
+  s.oa_f1[k] = loads.force_a[1];
+  s.oa_f2[k] = loads.force_a[2];
+  s.oa_m0[k] = loads.moment_a[0];
+  s.oa_m1[k] = loads.moment_a[1];
+  s.oa_m2[k] = loads.moment_a[2];
+  s.ob_m0[k] = loads.moment_b[0];
+  s.ob_m1[k] = loads.moment_b[1];
+  s.ob_m2[k] = loads.moment_b[2];
+}
+
+}  // namespace dembreak

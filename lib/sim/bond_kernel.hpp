@@ -1,0 +1,76 @@
+#pragma once
+// The bond loop of the engine in a form the vector units can run (docs/physics.md "Bonds";
+// bench/README.md "The bond kernel"): the bond state as a structure of arrays, one bond per SIMD
+// lane, no branch in the loop body. Every lane does exactly the floating-point operations of the
+// scalar EBPM functions (ebpm::advance, stresses, failure, end_loads, in their order), so the
+// results are bitwise those of the scalar code on any instruction set; the build turns off FMA
+// contraction (-ffp-contract=off) so that a wider ISA cannot change a rounding.
+//
+// Two things stay scalar, and bitwise equal to the lanes: a bond whose spin over the step is
+// ≥ 1e-2 rad (cos and sin instead of their series: never in an impact, but in the extreme tests)
+// is flagged and redone by the scalar reference path; and the breaks are booked serially in bond
+// order by the engine.
+#include <cstdint>
+#include <vector>
+
+#include "core/vec.hpp"
+#include "physics/ebpm.hpp"
+#include "sim/model.hpp"
+
+namespace dembreak {
+
+/// |spin| of the step (rad, the half spin the frame carry uses) from which a bond is left to the
+/// scalar path: the lanes use the series of cos and sin, exact to rounding below it.
+inline constexpr double kLaneSpinLimit = 1e-2;
+
+/// The bond state of a run, structure of arrays, in bond order.
+struct BondState {
+  std::size_t size() const { return a.size(); }
+  std::vector<std::uint32_t> a, b;  // ends α, β
+  // Constants of Eq. 6 and the sections (ebpm::Stiffness), and the K entries of the bending
+  // blocks: kb_a = 12 s, kb_b = 6 s L, kb_c = (4 + φ) s L², kb_d = (2 − φ) s L².
+  std::vector<double> area, radius, inertia, axial, torsional, kb_a, kb_b, kb_c, kb_d;
+  std::vector<double> s_tensile, s_compressive, s_shear;
+  std::vector<double> fx0, fx1, fx2, fy0, fy1, fy2;  // frame x̂ and ŷ
+  // The end loads F = K u in local components. F_β (force) = −F_α and M_βx = −M_αx exactly, so
+  // only these eight are stored.
+  std::vector<double> fa0, fa1, fa2, ma0, ma1, ma2, mb1, mb2;
+  // Global loads this step: on α the force oa_f and moment oa_m, on β −oa_f and ob_m.
+  std::vector<double> oa_f0, oa_f1, oa_f2, oa_m0, oa_m1, oa_m2, ob_m0, ob_m1, ob_m2;
+  std::vector<double> ratio;      // stress / strength, the largest of Eqs 9–13
+  std::vector<double> half_work;  // Σ F·Δu of the step (for the energy of a breaking bond)
+  std::vector<double> spin;       // the step's half spin about the axis: ≥ kLaneSpinLimit → scalar path
+  std::vector<std::uint8_t> intact;   // /bonds/intact
+  std::vector<double> alive;  // the same, 1 or 0, as the lanes read it (an integer flag mixed with
+                              // the lanes' double masks stops the compiler from vectorising)
+  /// Marks bond k broken.
+  void set_broken(std::size_t k) {
+    intact[k] = 0;
+    alive[k] = 0;
+  }
+  std::vector<ebpm::Stiffness> stiffness;  // as a struct, for the cold paths (energy, tests)
+
+  /// The local loads of bond k as ebpm's 12 components.
+  ebpm::Dof12 load(std::size_t k) const;
+  void set_load(std::size_t k, const ebpm::Dof12& F);
+  ebpm::Frame frame(std::size_t k) const { return {Vec3(fx0[k], fx1[k], fx2[k]), Vec3(fy0[k], fy1[k], fy2[k])}; }
+  ebpm::Strengths strength(std::size_t k) const { return {s_tensile[k], s_compressive[k], s_shear[k]}; }
+};
+
+BondState make_bond_state(const BondSet& bonds);
+
+/// Advances bonds [begin, end) over one step of length dt (Eqs 4–13): increments from the
+/// half-step velocities, the frame carried, F += K Δu, the failure check on F(t+Δt), and the global
+/// end loads. A bond advanced here has its new state, ratio and loads; a bond whose |spin| is
+/// ≥ kLaneSpinLimit is left as it was for advance_bond_scalar. Whether a bond broke is
+/// ratio ≥ 1 (the caller books it, with ebpm::failure for the mode). Runs on the widest vector
+/// unit the CPU has.
+void advance_bonds(BondState& s, std::size_t begin, std::size_t end, const Vec3Array& x, const Vec3Array& v,
+                   const Vec3Array& w, double dt);
+
+/// The same for one bond with the scalar EBPM functions: the reference the lanes equal bit for
+/// bit, and the path for a bond whose spin is too large for the lanes.
+void advance_bond_scalar(BondState& s, std::size_t k, const Vec3Array& x, const Vec3Array& v, const Vec3Array& w,
+                         double dt);
+
+}  // namespace dembreak

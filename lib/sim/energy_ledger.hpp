@@ -20,6 +20,12 @@ class EnergyLedger {
   const EnergySample& first() const { return samples_.front(); }
   /// The largest error recorded so far.
   double max_error() const { return max_error_; }
+  /// Restores a ledger from its samples (a checkpoint): the same state as recording them.
+  void restore(std::vector<EnergySample> samples, double max_error) {
+    samples_ = std::move(samples);
+    reference_kinetic_ = samples_.empty() ? 0 : samples_.front().kinetic;
+    max_error_ = max_error;
+  }
 
  private:
   std::vector<EnergySample> samples_;

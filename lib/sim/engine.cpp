@@ -592,23 +592,29 @@ void Engine::step() {
 }
 
 void Engine::run(const ProgressFn& progress, const std::function<void(const SnapshotView&)>& snapshot) {
+  run_until(progress, snapshot, {});
+}
+
+void Engine::run_until(const ProgressFn& progress, const std::function<void(const SnapshotView&)>& snapshot,
+                       const std::function<bool()>& stop) {
   const int snaps = run_.snapshots;
-  int next_snap = 0;
   auto snapshot_time = [&](int k) { return snaps <= 1 ? run_.end_time : run_.end_time * k / (snaps - 1); };
   auto emit = [&] {
     if (snapshot) snapshot(snapshot_view());
-    ++next_snap;
+    ++next_snapshot_;
   };
-  if (snaps > 1) emit();  // the state at t = 0
+  if (snaps > 1 && step_ == 0 && next_snapshot_ == 0) emit();  // the state at t = 0
   while (step_ < steps_planned_) {
     step();
-    while (next_snap < snaps && (time_ >= snapshot_time(next_snap) - 0.5 * dt_ || step_ == steps_planned_)) emit();
+    while (next_snapshot_ < snaps && (time_ >= snapshot_time(next_snapshot_) - 0.5 * dt_ || step_ == steps_planned_))
+      emit();
     if (progress && step_ % 500 == 0) {
       const std::int64_t total_broken = broken_[1] + broken_[2] + broken_[3];
       progress(static_cast<double>(step_) / static_cast<double>(steps_planned_),
                "t = " + format_number("%.4g", time_) + " s, step " + thousands(step_) + "/" + thousands(steps_planned_) + ", broken " +
                    thousands(total_broken));
     }
+    if (stop && step_ < steps_planned_ && stop()) return;
   }
 }
 

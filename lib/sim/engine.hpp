@@ -31,6 +31,7 @@
 #include "sim/model.hpp"
 #include "sim/neighbors.hpp"
 #include "sim/wall.hpp"
+#include "io/hdf5.hpp"
 
 namespace dembreak {
 
@@ -108,6 +109,17 @@ class Engine {
   double time() const { return time_; }
   const PhysicsTerms& terms() const { return terms_; }
   SnapshotView snapshot_view() const;
+
+  /// The whole dynamic state (particles, bonds with frames and loads, contact and wall lists with
+  /// their histories, the energy ledger, the history, the step counter) under `group` of `out`,
+  /// and back (sim/checkpoint.cpp). A run restored into an Engine set up from the same scene and
+  /// assembly continues bit for bit as if it had not stopped (tests/verification/checkpoint.cpp).
+  void save_state(H5Writer& out, const std::string& group) const;
+  /// InputError naming the file and dataset when the checkpoint does not fit this engine.
+  void load_state(const H5Reader& in, const std::string& group);
+  /// Runs until the end time or until `stop()` says so after a step (a checkpoint driver).
+  void run_until(const ProgressFn& progress, const std::function<void(const SnapshotView&)>& snapshot,
+                 const std::function<bool()>& stop);
 
   // Walls.
   std::size_t wall_count() const { return walls_.size(); }
@@ -219,6 +231,7 @@ class Engine {
   EnergyLedger ledger_;
   std::vector<HistorySample> history_;
   double next_sample_ = 0;
+  int next_snapshot_ = 0;  // the snapshots already emitted by run()
 };
 
 }  // namespace dembreak

@@ -100,4 +100,19 @@ void SnapshotWriter::operator()(const SnapshotView& s) {
 
 void SnapshotWriter::finish() { write_pvd(pvd_, steps_); }
 
+std::vector<double> SnapshotWriter::times() const {
+  std::vector<double> t;
+  for (const auto& s : steps_) t.push_back(s.first);
+  return t;
+}
+
+void SnapshotWriter::restore(const std::vector<double>& times) {
+  steps_.clear();
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    char name[64];
+    std::snprintf(name, sizeof name, "state_%04zu.vtu", k);
+    steps_.emplace_back(times[k], dir_name_ + "/" + name);
+  }
+}
+
 }  // namespace dembreak

@@ -26,6 +26,10 @@ class SnapshotWriter {
   /// Writes the PVD collection (call after the run succeeded).
   void finish();
   std::size_t count() const { return steps_.size(); }
+  /// The times of the states written so far (a checkpoint keeps them), and back: a restarted run
+  /// continues the numbering and the PVD list.
+  std::vector<double> times() const;
+  void restore(const std::vector<double>& times);
 
  private:
   std::string dir_, pvd_, dir_name_;

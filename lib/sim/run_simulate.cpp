@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <optional>
 
 #include "core/errors.hpp"
@@ -34,16 +35,65 @@ SimulateReport run_simulate(const Scene& scene, const SimulateRequest& request) 
       std::snprintf(rate, sizeof rate, ", %.3g steps/s", fraction * planned / std::max(seconds, 1e-9));
       request.progress(fraction, detail + rate);
     };
-  engine.run(progress, [&](const SnapshotView& s) {
-    if (snapshots) (*snapshots)(s);
-  });
+  // Resume from a checkpoint: the set-up above, then the saved dynamic state.
+  SimulateReport r;
+  const std::string resume = !request.restart.empty() ? request.restart
+                             : (!request.checkpoint.empty() && std::filesystem::exists(request.checkpoint))
+                                 ? request.checkpoint
+                                 : std::string();
+  if (!resume.empty()) {
+    const H5Reader in(resume);
+    const auto kind = in.attr_string("kind");
+    if (!kind || *kind != "simulate checkpoint")
+      throw InputError(resume + ": not a simulate checkpoint (root attribute kind)");
+    for (auto [name, value] : {std::pair{"velocity", setup.velocity}, {"angle_deg", setup.angle_deg}}) {
+      const auto got = in.attr_f64(name);
+      if (!got || *got != value)
+        throw InputError(resume + ": attribute " + name + ": the checkpoint's run had " +
+                         (got ? std::to_string(*got) : std::string("none")) + ", this run " + std::to_string(value));
+    }
+    const auto sha = in.attr_string("scene_sha256");
+    if (!sha || *sha != scene.sha256)
+      throw InputError(resume + ": attribute scene_sha256: the checkpoint is of another scene file");
+    const Vec3Array x0 = engine.initial_position();
+    engine.load_state(in, "/state");
+    if (engine.initial_position() != x0)
+      throw InputError(resume + ": dataset /state/particles/initial_position: the checkpoint is of another assembly");
+    if (snapshots) snapshots->restore(in.read_f64("/snapshots/time"));
+    r.resumed_at_step = engine.steps();
+  }
+  auto write_checkpoint = [&] {
+    H5Writer out(request.checkpoint);
+    out.attr("kind", std::string("simulate checkpoint"));
+    out.attr("scene_sha256", scene.sha256);
+    out.attr("velocity", setup.velocity);
+    out.attr("angle_deg", setup.angle_deg);
+    engine.save_state(out, "/state");
+    out.write_f64("/snapshots/time", snapshots ? snapshots->times() : std::vector<double>{});
+    out.commit();
+    ++r.checkpoints;
+  };
+  double next_checkpoint = engine.time() + request.checkpoint_interval;
+  engine.run_until(
+      progress,
+      [&](const SnapshotView& s) {
+        if (snapshots) (*snapshots)(s);
+      },
+      [&] {
+        if (!request.checkpoint.empty() && engine.time() >= next_checkpoint) {
+          write_checkpoint();
+          next_checkpoint = engine.time() + request.checkpoint_interval;
+        }
+        return false;
+      });
   auto provenance = make_provenance("simulate", request.command_line, &scene);
   provenance.parameters["threads"] = setup.threads;
   provenance.parameters["neighbor_skin"] = setup.neighbor_skin;
   write_impact(request.output, engine, setup, provenance, terms);
   if (snapshots) snapshots->finish();
+  // The case is done: its checkpoint would only resume a finished run.
+  if (!request.checkpoint.empty()) std::filesystem::remove(request.checkpoint);
 
-  SimulateReport r;
   r.steps = engine.steps();
   r.steps_planned = engine.steps_planned();
   r.bonds = static_cast<std::int64_t>(engine.bond_pairs().size() / 2);

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include "cli/progress.hpp"
@@ -39,6 +40,14 @@ int main(int argc, char** argv) {
   app.add_option("--neighbor-skin", setup.neighbor_skin, "Verlet skin as a fraction of the smallest radius")
       ->capture_default_str();
   app.add_flag("--explain", explain, "Print which physics terms the scene enables, and why, on stderr");
+  app.add_option("--checkpoint", request.checkpoint,
+                 "Checkpoint FILE, written atomically every --checkpoint-interval; if FILE exists the run "
+                 "resumes from it; removed when the run has finished");
+  app.add_option("--checkpoint-interval", request.checkpoint_interval,
+                 "Simulated time (s) between checkpoints")
+      ->capture_default_str();
+  app.add_option("--restart", request.restart, "Resume from this checkpoint FILE (of the same scene, assembly, "
+                                               "velocity and angle); results equal an uninterrupted run bit for bit");
 
   return tool.run(argc, argv, [&] {
     const auto start = std::chrono::steady_clock::now();
@@ -51,6 +60,10 @@ int main(int argc, char** argv) {
     if (setup.threads < 1) throw InputError("--threads: must be >= 1, got " + std::to_string(setup.threads));
     if (setup.snapshots < 0) throw InputError("--snapshots: must be >= 0, got " + std::to_string(setup.snapshots));
     if (!(setup.neighbor_skin > 0)) throw InputError("--neighbor-skin: must be > 0, got " + num(setup.neighbor_skin));
+    if (!(request.checkpoint_interval > 0 && std::isfinite(request.checkpoint_interval)))
+      throw InputError("--checkpoint-interval: must be > 0 s, got " + num(request.checkpoint_interval));
+    if (!request.restart.empty() && !std::filesystem::exists(request.restart))
+      throw InputError("--restart: " + request.restart + ": no such file");
     setup.velocity = velocity;
     setup.angle_deg = angle;
     setup.end_time = std::isnan(end_time) ? scene.numerics.end_time : end_time;
@@ -63,6 +76,8 @@ int main(int argc, char** argv) {
     cli::StderrProgress progress("simulate");
     request.progress = progress.callback();
     const SimulateReport r = run_simulate(scene, request);
+    if (r.resumed_at_step > 0)
+      std::cerr << "simulate: resumed from a checkpoint at step " << thousands(r.resumed_at_step) << "\n";
     const double seconds = cli::seconds_since(start);
     const auto m = static_cast<double>(r.bonds);
     char text[512];

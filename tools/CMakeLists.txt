@@ -7,6 +7,7 @@ set(components_label-fragments analysis)
 set(components_fit-ellipsoid analysis)
 set(components_size-distribution analysis)
 set(components_fit-master-curve fit)
+set(components_measure-strength analysis)
 
 file(GLOB tool_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${tool_dirs})

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -173,6 +174,8 @@ class ObjectReader {
     return ObjectReader(v ? *v : empty, key_path(key), origin_, out_[key]);
   }
 
+  /// True when the key is present.
+  bool has(const std::string& key) const { return j_.contains(key); }
   /// True when the key is present and null.
   bool is_null(const std::string& key) const {
     auto it = j_.find(key);
@@ -265,8 +268,15 @@ Scene parse_scene(const json& j, const std::string& origin) {
   {
     auto r = root.object("assembly");
     auto& a = s.assembly;
-    a.shape = r.choice("shape", {"sphere"});
-    a.radius = r.number("radius", greater_than(0));
+    a.shape = r.choice("shape", {"sphere", "cylinder"});
+    if (a.shape == "cylinder") {
+      if (r.has("radius"))
+        r.fail("assembly.radius", "not a key of a cylinder (it has diameter and height), got " + show(j["assembly"]["radius"]));
+      a.diameter = r.number("diameter", greater_than(0));
+      a.height = r.number("height", greater_than(0));
+    } else {
+      a.radius = r.number("radius", greater_than(0));
+    }
     a.radius_distribution = r.choice("radius_distribution", {"uniform"});
     a.particle_radius_min = r.number("particle_radius_min", greater_than(0));
     a.particle_radius_max = r.number("particle_radius_max", greater_than(0));
@@ -276,9 +286,15 @@ Scene parse_scene(const json& j, const std::string& origin) {
     if (a.particle_radius_max < a.particle_radius_min)
       r.fail("assembly.particle_radius_max", "must be >= particle_radius_min (" + num(a.particle_radius_min) +
                                                  "), got " + num(a.particle_radius_max));
-    if (a.radius < a.particle_radius_max)
+    if (a.shape == "cylinder") {
+      for (const auto& [key, value] : {std::pair{"diameter", a.diameter}, std::pair{"height", a.height}})
+        if (value < 2 * a.particle_radius_max)
+          r.fail(std::string("assembly.") + key, "the cylinder must hold at least one particle: must be >= 2 particle_radius_max (" +
+                                                 num(2 * a.particle_radius_max) + "), got " + num(value));
+    } else if (a.radius < a.particle_radius_max) {
       r.fail("assembly.radius", "the assembly must hold at least one particle: must be >= particle_radius_max (" +
                                     num(a.particle_radius_max) + "), got " + num(a.radius));
+    }
     r.finish();
   }
   {
@@ -318,7 +334,23 @@ Scene parse_scene(const json& j, const std::string& origin) {
     s.particle_plate = read_contact(r.object("particle_plate"));
     r.finish();
   }
-  {
+  if (root.has("loading")) {
+    auto r = root.object("loading");
+    LoadingParams l;
+    l.type = r.choice("type", {"uniaxial", "brazilian"});
+    l.platen_speed = r.number("platen_speed", greater_than(0));
+    l.ramp_time = r.number("ramp_time", at_least(0));
+    l.stop_force_fraction = r.number("stop_force_fraction", in_open(0, 1), 0.5);
+    l.max_strain = r.number("max_strain", in_open(0, 1));
+    l.output_interval = r.number("output_interval", greater_than(0));
+    r.finish();
+    if (s.assembly.shape != "cylinder")
+      r.fail("loading.type", "a \"" + l.type + "\" test needs assembly.shape \"cylinder\", got \"" + s.assembly.shape + "\"");
+    if (!s.plate)
+      r.fail("plate", "a loading scene needs the platen material (plate.youngs_modulus, plate.poisson_ratio), got null");
+    if (root.has("impact")) r.fail("impact", "a loading scene has no impact sweep: remove the impact block");
+    s.loading = l;
+  } else {
     auto r = root.object("impact");
     s.impact.velocities = r.numbers("velocities", at_least(0), 1);
     s.impact.angles_deg = r.numbers("angles_deg", in_open_closed(0, 90), 1);
@@ -331,7 +363,10 @@ Scene parse_scene(const json& j, const std::string& origin) {
     auto r = root.object("numerics");
     auto& n = s.numerics;
     n.time_step_factor = r.number("time_step_factor", in_open_closed(0, 10));
-    n.end_time = r.number("end_time", greater_than(0));
+    if (s.loading && !r.has("end_time"))
+      n.end_time = std::numeric_limits<double>::infinity();  // the loading block's stop rules end the run
+    else
+      n.end_time = r.number("end_time", greater_than(0));
     n.energy_interval = r.number("energy_interval", greater_than(0), 1e-5);
     n.energy_tolerance = r.number("energy_tolerance", greater_than(0), 0.05);
     r.finish();

@@ -13,8 +13,10 @@
 namespace dembreak {
 
 struct AssemblyParams {
-  std::string shape;                // "sphere"
-  double radius = 0;                // m, assembly sphere radius R
+  std::string shape;                // "sphere" | "cylinder" (axis z, centre at the origin)
+  double radius = 0;                // m, assembly sphere radius R (sphere)
+  double diameter = 0;              // m, cylinder diameter D (cylinder)
+  double height = 0;                // m, cylinder height H along z (cylinder)
   std::string radius_distribution;  // "uniform" (in radius)
   double particle_radius_min = 0;   // m
   double particle_radius_max = 0;   // m
@@ -58,9 +60,20 @@ struct ImpactParams {
   Vec3 gravity = Vec3::Zero();     // m/s²
 };
 
+/// A platen test of a cylinder (docs/scene.md `loading`): two rigid platens approach each other,
+/// each at `platen_speed` once ramped up over `ramp_time` (displacement control, no gravity).
+struct LoadingParams {
+  std::string type;                // "uniaxial" (platens on the end faces) | "brazilian" (on the curved surface)
+  double platen_speed = 0;         // m/s, each platen's speed (the approach rate is twice this)
+  double ramp_time = 0;            // s, linear rise of the speed from 0
+  double stop_force_fraction = 0.5;  // stop once the platen force has dropped below this × its peak
+  double max_strain = 0;           // stop at this approach / initial platen gap
+  double output_interval = 0;      // s between /loading samples
+};
+
 struct NumericsParams {
   double time_step_factor = 0.05;  // ξ of Eq. 16
-  double end_time = 0.002;         // s after first contact
+  double end_time = 0.002;         // s after first contact (a loading scene: infinity unless given)
   double energy_interval = 1e-5;   // s between energy samples
   double energy_tolerance = 0.05;  // relative energy-balance error that aborts the run
 };
@@ -85,7 +98,8 @@ struct Scene {
   BondParams bond;
   ContactParams particle_particle;
   ContactParams particle_plate;
-  ImpactParams impact;
+  ImpactParams impact;               // empty velocities and angles in a loading scene
+  std::optional<LoadingParams> loading;  // set: a platen test, no impact sweep
   NumericsParams numerics;
   AnalysisParams analysis;
   MasterCurveParams master_curve;

@@ -1,4 +1,4 @@
 # pack uses bond's cell list, and the pack tool reports bond's coordination.
 dembreak_component(pack
-  SOURCES pack.cpp soft_spheres.cpp
+  SOURCES container.cpp pack.cpp soft_spheres.cpp
   DEPS dembreak::core dembreak::bond)

@@ -8,6 +8,7 @@
 #include "core/errors.hpp"
 #include "core/format.hpp"
 #include "bond/cell_grid.hpp"
+#include "pack/container.hpp"
 #include "pack/soft_spheres.hpp"
 
 namespace dembreak {
@@ -17,14 +18,6 @@ namespace {
 double mean_cube(double a, double b) {
   if (b <= a) return a * a * a;
   return (std::pow(b, 4) - std::pow(a, 4)) / (4 * (b - a));
-}
-
-/// Uniform point in the ball of radius `rho` (rejection from the cube: 52 % acceptance).
-Vec3 uniform_in_ball(Rng& rng, double rho) {
-  for (;;) {
-    const Vec3 p(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
-    if (p.squaredNorm() <= 1) return rho * p;
-  }
 }
 
 /// Two significant digits for progress and error text ("0.015").
@@ -46,7 +39,8 @@ std::uint64_t spread_bits(std::uint64_t v) {  // 21 bits → every third bit of 
 }  // namespace
 
 std::int64_t particle_count(const AssemblyParams& a) {
-  const double n = a.solid_fraction * std::pow(a.radius, 3) / mean_cube(a.particle_radius_min, a.particle_radius_max);
+  // N · 4/3 π E[r³] = φ V, with V / (4/3 π) = R³ (sphere) or ¾ (D/2)² H (cylinder).
+  const double n = a.solid_fraction * make_container(a)->reduced_volume() / mean_cube(a.particle_radius_min, a.particle_radius_max);
   return std::max<std::int64_t>(1, std::llround(n));
 }
 
@@ -64,9 +58,17 @@ void check_packable(const AssemblyParams& a, const std::string& origin) {
   if (a.particle_radius_max < a.particle_radius_min)
     throw InputError(origin + ": assembly.particle_radius_max: must be >= particle_radius_min (" +
                      num(a.particle_radius_min) + "), got " + num(a.particle_radius_max));
-  if (a.radius < a.particle_radius_max)
+  if (a.shape == "cylinder") {
+    if (a.diameter < 2 * a.particle_radius_max)
+      throw InputError(origin + ": assembly.diameter: the cylinder must hold at least one particle: must be >= "
+                       "2 particle_radius_max (" + num(2 * a.particle_radius_max) + "), got " + num(a.diameter));
+    if (a.height < 2 * a.particle_radius_max)
+      throw InputError(origin + ": assembly.height: the cylinder must hold at least one particle: must be >= "
+                       "2 particle_radius_max (" + num(2 * a.particle_radius_max) + "), got " + num(a.height));
+  } else if (a.radius < a.particle_radius_max) {
     throw InputError(origin + ": assembly.radius: the assembly must hold at least one particle: must be >= "
                      "particle_radius_max (" + num(a.particle_radius_max) + "), got " + num(a.radius));
+  }
 }
 
 std::vector<std::size_t> morton_order(const Vec3Array& x, double half_width) {
@@ -104,13 +106,14 @@ Packing pack_spheres(const AssemblyParams& a, std::uint64_t seed, const Progress
 
   // Work in units of the mean radius (stiffness 1, mass 1: time steps and temperature are O(1)).
   const double unit = 0.5 * (a.particle_radius_min + a.particle_radius_max);
-  const double R = a.radius / unit;
+  const auto container = make_container(a);
+  const auto box = container->in_units(unit);
   std::vector<double> r(radius.size());
   for (std::size_t i = 0; i < r.size(); ++i) r[i] = radius[i] / unit;
   Vec3Array x(r.size());
-  for (std::size_t i = 0; i < r.size(); ++i) x[i] = uniform_in_ball(rng, std::max(0.0, R - r[i]));
+  for (std::size_t i = 0; i < r.size(); ++i) x[i] = box->random_point(rng, r[i]);
 
-  SoftSpheres sys(std::move(x), std::move(r), R);
+  SoftSpheres sys(std::move(x), std::move(r), *box);
   const double goal = opt.overlap_goal * a.particle_radius_min / unit;
   const double aim = opt.overlap_aim * a.particle_radius_min / unit;
   auto report = [&](double fraction, const std::string& what) {
@@ -156,7 +159,7 @@ Packing pack_spheres(const AssemblyParams& a, std::uint64_t seed, const Progress
   sys.confine();
 
   Packing out;
-  const auto order = morton_order(sys.positions(), R);
+  const auto order = morton_order(sys.positions(), box->half_width());
   const auto& ids = sys.radius_ids();
   out.position.resize(order.size());
   out.radius.resize(order.size());
@@ -164,18 +167,15 @@ Packing pack_spheres(const AssemblyParams& a, std::uint64_t seed, const Progress
     out.position[k] = sys.positions()[order[k]] * unit;
     out.radius[k] = radius[static_cast<std::size_t>(ids[order[k]])];
   }
-  // |x| + r ≤ R after the change of units as well (rounding of the product above).
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    const double rho = out.position[k].norm();
-    if (rho + out.radius[k] > a.radius) out.position[k] *= std::max(0.0, a.radius - out.radius[k]) / rho * (1 - 1e-14);
-  }
+  // Inside the container after the change of units as well (rounding of the product above).
+  for (std::size_t k = 0; k < order.size(); ++k) out.position[k] = container->clamp_inside(out.position[k], out.radius[k]);
 
   auto& st = out.stats;
   st.count = n;
   double volume = 0;
   for (double ri : out.radius) volume += ri * ri * ri;
-  st.solid_fraction = volume / std::pow(a.radius, 3);
-  st.max_overlap = max_pair_overlap(out.position, out.radius, a.radius);
+  st.solid_fraction = volume / container->reduced_volume();
+  st.max_overlap = max_pair_overlap(out.position, out.radius, container->half_width());
   st.max_overlap_ratio = st.max_overlap / a.particle_radius_min;
   st.iterations = sys.iterations();
   st.neighbour_rebuilds = sys.rebuilds();

@@ -1,5 +1,6 @@
 #pragma once
-// Random dense packing of spheres in the assembly sphere (DESIGN §2 `pack`, paper §2.3 / Table 1):
+// Random dense packing of spheres in the assembly's container, a sphere or a z-axis cylinder
+// (docs/scene.md `assembly.shape`; lib/pack/container.hpp) (paper §2.3 / Table 1):
 // radii uniform in [r_min, r_max] drawn first, N from the target solid fraction, then soft-sphere
 // growth with agitation (Lubachevsky–Stillinger style) and a final FIRE overlap minimisation.
 #include <cstdint>
@@ -19,7 +20,7 @@ inline constexpr double max_random_solid_fraction = 0.66;
 
 struct PackStats {
   std::int64_t count = 0;
-  double solid_fraction = 0;     // Σ 4/3 π r³ / (4/3 π R³)
+  double solid_fraction = 0;     // Σ 4/3 π r³ / container volume (4/3 π R³ or π (D/2)² H)
   double max_overlap = 0;        // m: largest rA + rB − |xA − xB| over all pairs (0 if none)
   double max_overlap_ratio = 0;  // max_overlap / r_min
   std::int64_t iterations = 0;   // relaxation steps (FIRE) over all stages
@@ -49,18 +50,19 @@ struct PackOptions {
   double overlap_limit = 1e-2;    // RunError when the final largest overlap exceeds this × r_min
 };
 
-/// N with N·E[4/3 π r³] = φ·4/3 π R³ for radii uniform in [r_min, r_max] (rounded, at least 1).
+/// N with N·E[4/3 π r³] = φ·V (V the container volume) for radii uniform in [r_min, r_max]
+/// (rounded, at least 1).
 std::int64_t particle_count(const AssemblyParams& a);
 
 /// `n` radii uniform in [r_min, r_max] from `rng`.
 std::vector<double> draw_radii(const AssemblyParams& a, std::int64_t n, Rng& rng);
 
 /// Throws InputError (naming `origin` and the key) when the assembly cannot be packed: solid
-/// fraction above max_random_solid_fraction, or no sphere fits.
+/// fraction above max_random_solid_fraction, or no sphere fits (R < r_max; D or H < 2 r_max).
 void check_packable(const AssemblyParams& a, const std::string& origin);
 
 /// The packing for `seed`: deterministic (bitwise identical for a seed on one build), every sphere
-/// inside the assembly sphere (|x| + r ≤ R), sorted along a Morton curve. Throws InputError via
+/// inside the container (|x| + r ≤ R; x² + y² ≤ (D/2 − r)², |z| + r ≤ H/2), sorted along a Morton curve. Throws InputError via
 /// check_packable, RunError when the spheres jam with overlaps above overlap_limit.
 Packing pack_spheres(const AssemblyParams& a, std::uint64_t seed, const ProgressFn& progress = {},
                      const std::string& origin = "scene", const PackOptions& options = {});

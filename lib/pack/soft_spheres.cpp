@@ -8,9 +8,9 @@
 
 namespace dembreak {
 
-SoftSpheres::SoftSpheres(Vec3Array x, std::vector<double> r, double container_radius)
+SoftSpheres::SoftSpheres(Vec3Array x, std::vector<double> r, const Container& container)
     : x_(std::move(x)), v_(x_.size(), Vec3::Zero()), f_(x_.size(), Vec3::Zero()), r_(std::move(r)),
-      R_(container_radius) {
+      container_(&container), half_width_(container.half_width()) {
   for (double ri : r_) r_max_ = std::max(r_max_, ri);
   skin_ = 0.5 * r_max_;
   id_.resize(r_.size());
@@ -21,7 +21,7 @@ void SoftSpheres::set_scale(double s) { s_ = s; }
 
 void SoftSpheres::build_neighbours() {
   // Keep the spheres in Morton order so that neighbours are close in memory.
-  const auto order = morton_order(x_, R_);
+  const auto order = morton_order(x_, half_width_);
   auto permute = [&](auto& a) {
     auto old = a;
     for (std::size_t k = 0; k < order.size(); ++k) a[k] = old[order[k]];
@@ -35,7 +35,7 @@ void SoftSpheres::build_neighbours() {
   pair_j_.clear();
   const double reach_max = 2 * s_ * r_max_ + skin_;
   for_each_pair_within(
-      x_, R_, reach_max, [&](std::size_t i, std::size_t j) { return s_ * (r_[i] + r_[j]) + skin_; },
+      x_, half_width_, reach_max, [&](std::size_t i, std::size_t j) { return s_ * (r_[i] + r_[j]) + skin_; },
       [&](std::size_t i, std::size_t j, double) {
         pair_i_.push_back(static_cast<std::int32_t>(i));
         pair_j_.push_back(static_cast<std::int32_t>(j));
@@ -74,12 +74,8 @@ double SoftSpheres::forces() {
     f_[j] += push;
   }
   for (std::size_t i = 0; i < x_.size(); ++i) {
-    const double rho = x_[i].norm();
-    const double out = rho + s_ * r_[i] - R_;
-    if (out > 0 && rho > 0) {
-      worst = std::max(worst, out);
-      f_[i] -= x_[i] * (out / rho);
-    }
+    const double out = container_->wall_push(x_[i], s_ * r_[i], f_[i]);
+    if (out > 0) worst = std::max(worst, out);
   }
   max_overlap_ = worst;
   return worst;
@@ -151,11 +147,7 @@ void SoftSpheres::anneal(Rng& rng, std::int64_t steps, double temperature, doubl
 }
 
 void SoftSpheres::confine() {
-  for (std::size_t i = 0; i < x_.size(); ++i) {
-    const double rho = x_[i].norm();
-    const double limit = std::max(0.0, R_ - s_ * r_[i]);
-    if (rho > limit) x_[i] *= limit / rho;
-  }
+  for (std::size_t i = 0; i < x_.size(); ++i) x_[i] = container_->confine(x_[i], s_ * r_[i]);
 }
 
 }  // namespace dembreak

@@ -1,7 +1,8 @@
 #pragma once
 // Soft-sphere relaxation engine of the packer: harmonic overlap energy
-//   U = Σ_pairs ½ max(0, s(ri + rj) − |xi − xj|)² + Σ_i ½ max(0, |xi| + s ri − R)²
-// (unit stiffness and mass, lengths in mean radii), minimised with FIRE (Bitzek et al. 2006,
+//   U = Σ_pairs ½ max(0, s(ri + rj) − |xi − xj|)² + Σ_i Σ_walls ½ max(0, out_i)²
+// (out_i the distance sphere i of radius s ri crosses a wall of the container, e.g. |xi| + s ri − R
+// for the sphere; unit stiffness and mass, lengths in mean radii), minimised with FIRE (Bitzek et al. 2006,
 // PRL 97, 170201) over a Verlet neighbour list built from a cell list.
 #include <cstdint>
 #include <functional>
@@ -9,12 +10,14 @@
 
 #include "core/rng.hpp"
 #include "core/vec.hpp"
+#include "pack/container.hpp"
 
 namespace dembreak {
 
 class SoftSpheres {
  public:
-  SoftSpheres(Vec3Array x, std::vector<double> r, double container_radius);
+  /// `container` in the same units as x and r (it must outlive the engine).
+  SoftSpheres(Vec3Array x, std::vector<double> r, const Container& container);
 
   /// Radii are s·r (s ≤ 1 during growth).
   void set_scale(double s);
@@ -29,7 +32,7 @@ class SoftSpheres {
               const std::function<void(double)>& tick = {});
   /// Which input sphere each slot holds now (the engine keeps them in Morton order).
   const std::vector<std::int32_t>& radius_ids() const { return id_; }
-  /// Moves every sphere that crosses the wall radially inside it (|x| + s r ≤ R).
+  /// Moves every sphere that crosses a wall inside it (along the wall normal).
   void confine();
 
   double max_overlap() const { return max_overlap_; }
@@ -45,7 +48,8 @@ class SoftSpheres {
   Vec3Array x_, v_, f_;
   std::vector<double> r_;
   std::vector<std::int32_t> id_;
-  double R_;
+  const Container* container_;
+  double half_width_;  // of the cube that holds the container (cell lists, Morton order)
   double s_ = 1;
   double r_max_ = 0;
   double skin_;

@@ -15,7 +15,7 @@
 
 int main(int argc, char** argv) {
   using namespace dembreak;
-  cli::Tool tool("pack", "Random dense packing of spheres in the assembly sphere to the scene's solid fraction");
+  cli::Tool tool("pack", "Random dense packing of spheres in the assembly (a sphere or a z-axis cylinder) to the scene's solid fraction");
   tool.add_scene_options();
   std::optional<std::int64_t> seed;
   tool.app().add_option("--seed", seed, "Random seed (default: the scene's assembly.seed); recorded in the output")

@@ -1,0 +1,26 @@
+// measure-strength test.h5 -o strength.json: UCS or BTS, peak force, strain at peak and secant
+// modulus of a platen test (docs/tools/measure-strength.md).
+#include <chrono>
+
+#include "analysis/runs.hpp"
+#include "analysis/strength.hpp"
+#include "cli/tool.hpp"
+
+int main(int argc, char** argv) {
+  using namespace dembreak;
+  cli::Tool tool("measure-strength",
+                 "Peak platen force, strength (UCS = F/(pi D^2/4) or BTS = 2F/(pi D t)), strain at peak, secant modulus "
+                 "at half the peak and failure modes of a platen test, as strength.json");
+  std::string input;
+  tool.add_input("test", input, "test.h5 from simulate with a loading scene (/loading/*)");
+  tool.add_output_option("strength.json to write");
+  return tool.run(argc, argv, [&] {
+    const auto start = std::chrono::steady_clock::now();
+    const auto j = run_measure_strength(input, tool.output(), tool.command_line());
+    cli::summary(tool.name(), j["strength_name"].get<std::string>() + " " + sig(j["strength"].get<double>() / 1e6) +
+                                  " MPa (peak force " + sig(j["peak_force"].get<double>()) + " N at strain " +
+                                  sig(j["strain_at_peak"].get<double>()) + ", top/bottom imbalance " +
+                                  sig(j["force_imbalance_at_peak"].get<double>()) + "), " +
+                                  sig(cli::seconds_since(start)) + " s");
+  });
+}

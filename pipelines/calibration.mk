@@ -1,0 +1,68 @@
+# Platen tests (docs/workflow.md "calibration"; docs/scene.md `loading`): the UCS and BTS of the
+# paper's Appendix A on the small cylinders (D 25 mm, H 50 mm), over packing seeds, with a
+# loading-rate study (each platen speed half the last) and a time-step check. Included by
+# Makefile.workflow (BIN, build).
+#   make -f Makefile.workflow calibration                       # small cylinders, 3 seeds (~ minutes)
+#   make -f Makefile.workflow calibration CAL_SIZE=tiny CAL_TESTS=ucs CAL_SEEDS=1 CAL_SPEEDS=0.025 CAL_XI=
+# A DAG of files: every run writes atomically, so an interrupted study resumes where it stopped.
+#
+# Layout under $(CAL)/ (= results/calibration):
+#   seed<S>/{packing,assembly}.h5                  one cylinder per seed (the ucs-<size> assembly; bts-<size> has the same)
+#   <test>/v<V>_s<S>/{test.h5,strength.json}       test ucs | bts at platen speed V (m/s)
+#   <test>/v<V>_s1_xi<X>/...                       the same at time-step factor X
+#   report.md, stress_strain.png, rate.png         the result (pipelines/calibration.py)
+
+CAL        ?= results/calibration
+CAL_PY     ?= /usr/bin/python3
+CAL_TIMED  ?= $(CAL_PY) pipelines/timed.py
+CAL_SIZE   ?= small
+CAL_TESTS  ?= ucs bts
+CAL_SEEDS  ?= 1 2 3
+CAL_SPEED  ?= 0.025
+CAL_SPEEDS ?= 0.1 0.05 0.025 0.0125
+CAL_XI     ?= 0.05
+CAL_THREADS ?= 1
+CAL_SNAPSHOTS ?= 6
+
+CAL_RUNS := $(foreach t,$(CAL_TESTS),$(foreach s,$(CAL_SEEDS),$(CAL)/$(t)/v$(CAL_SPEED)_s$(s)) \
+              $(foreach v,$(CAL_SPEEDS),$(CAL)/$(t)/v$(v)_s1) $(foreach x,$(CAL_XI),$(CAL)/$(t)/v$(CAL_SPEED)_s1_xi$(x)))
+CAL_OUTPUTS := $(sort $(addsuffix /strength.json,$(CAL_RUNS)))
+# Keep the runs and the assemblies (make would delete them as intermediates of strength.json).
+CAL_SEED_LIST := $(sort 1 $(CAL_SEEDS))
+.SECONDARY: $(sort $(addsuffix /test.h5,$(CAL_RUNS))) $(foreach s,$(CAL_SEED_LIST),$(CAL)/seed$(s)/packing.h5 $(CAL)/seed$(s)/assembly.h5)
+
+.PHONY: calibration dag-calibration
+ifeq ($(origin BIN),command line)
+calibration: dag-calibration
+else
+calibration: build
+	@$(MAKE) --no-print-directory -f Makefile.workflow dag-calibration
+endif
+
+dag-calibration: $(CAL)/report.md
+
+$(CAL)/report.md: $(CAL_OUTPUTS) pipelines/calibration.py pipelines/script_io.py
+	$(CAL_PY) pipelines/calibration.py $(CAL) $(CAL_SPEED)
+
+.SECONDEXPANSION:
+# Pieces of a run directory's name: <test>/v<V>_s<S>[_xi<X>].
+cal_test = $(notdir $(patsubst %/,%,$(dir $(1))))
+cal_speed = $(word 1,$(subst _, ,$(patsubst v%,%,$(notdir $(1)))))
+cal_seed = $(patsubst s%,%,$(word 2,$(subst _, ,$(notdir $(1)))))
+cal_xi = $(patsubst xi%,%,$(word 3,$(subst _, ,$(notdir $(1)))))
+
+$(CAL)/seed%/packing.h5: data/scenes/ucs-$(CAL_SIZE).json $(BIN)/pack
+	@mkdir -p $(@D)
+	@$(CAL_TIMED) $@ $(BIN)/pack $< --seed $* -o $@
+
+$(CAL)/seed%/assembly.h5: $(CAL)/seed%/packing.h5 data/scenes/ucs-$(CAL_SIZE).json $(BIN)/bond
+	@$(CAL_TIMED) $@ $(BIN)/bond data/scenes/ucs-$(CAL_SIZE).json $< -o $@
+
+$(CAL)/%/test.h5: $$(CAL)/seed$$(call cal_seed,$$*)/assembly.h5 data/scenes/$$(call cal_test,$$*)-$$(CAL_SIZE).json $(BIN)/simulate
+	@mkdir -p $(@D)
+	@$(CAL_TIMED) $@ $(BIN)/simulate data/scenes/$(call cal_test,$*)-$(CAL_SIZE).json $< -o $@ \
+	  --threads $(CAL_THREADS) --snapshots $(CAL_SNAPSHOTS) --set loading.platen_speed=$(call cal_speed,$*) \
+	  $(if $(call cal_xi,$*),--set numerics.time_step_factor=$(call cal_xi,$*))
+
+$(CAL)/%/strength.json: $(CAL)/%/test.h5 $(BIN)/measure-strength
+	@$(BIN)/measure-strength $< -o $@

@@ -8,7 +8,11 @@ ucs and bts, and writes, each atomically:
                             time-step check and the cost of every run;
   CAL_DIR/stress_strain.png the stress-strain curves (σ = F / (π D² / 4) for UCS, 2F / (π D t) for
                             BTS, against the platen strain) of every seed at SPEED;
-  CAL_DIR/rate.png          strength against platen speed (seed 1).
+  CAL_DIR/rate.png          strength against platen speed (seed 1);
+  CAL_DIR/cracks.png        where the bonds broke (seed 1 at SPEED): the midpoints of the broken
+                            bonds at their t = 0 positions, projected along y for UCS (the side
+                            view of the cone or shear band) and along the axis x for BTS (the end
+                            view of the splitting crack), over the spheres in grey.
 Exit 2 (`calibration.py: error: …`) when an input is missing or unreadable.
 """
 import glob
@@ -71,14 +75,30 @@ def curve(path, test):
     return d / g, f / area
 
 
+def cracks(path, test, data_dir):
+    """Writes <test>_spheres.dat and <test>_broken.dat (mm, the projection's two coordinates)."""
+    try:
+        with h5py.File(path, "r") as h:
+            x = h["/initial/position"][()]
+            pairs = h["/bonds/particles"][()].reshape(-1, 2)
+            intact = h["/bonds/intact"][()]
+    except (OSError, KeyError) as e:
+        fail(f"{path}: cannot read the bond state: {e}")
+    axes = (0, 2) if test == "ucs" else (1, 2)  # UCS: x-z side view; BTS (axis on x): y-z end view
+    mid = 0.5 * (x[pairs[:, 0]] + x[pairs[:, 1]])[intact == 0]
+    np.savetxt(os.path.join(data_dir, f"{test}_spheres.dat"), 1e3 * x[:, axes], fmt="%.5g")
+    np.savetxt(os.path.join(data_dir, f"{test}_broken.dat"), 1e3 * mid[:, axes] if len(mid) else np.zeros((0, 2)), fmt="%.5g")
+    return len(mid)
+
+
 def mean_sd(xs):
     xs = np.asarray(xs, dtype=float)
     return xs.mean(), (xs.std(ddof=1) if len(xs) > 1 else float("nan"))
 
 
-def gnuplot(png, script):
+def gnuplot(png, script, size="900,600"):
     temp = f"{png}.tmp.{os.getpid()}.png"
-    proc = subprocess.run(["gnuplot"], input=f'set terminal pngcairo size 900,600 enhanced font "DejaVu Sans,14"\n'
+    proc = subprocess.run(["gnuplot"], input=f'set terminal pngcairo size {size} enhanced font "DejaVu Sans,14"\n'
                           f'set output "{temp}"\n{script}', text=True, capture_output=True, check=False)
     if proc.returncode != 0 or not os.path.exists(temp) or os.path.getsize(temp) == 0:
         fail(f"{png}: gnuplot failed (exit {proc.returncode}): {proc.stderr.strip()[:300]}")
@@ -173,6 +193,21 @@ def main(argv):
         gnuplot(os.path.join(cal, "rate.png"),
                 'set logscale x 2\nset xlabel "platen speed (m/s, each platen)"\nset ylabel "strength / paper\'s"\n'
                 f'set grid\nset key top left\nset title "Loading rate (seed 1)"\nplot {cmd}\n')
+    crack_tests = [t for t in PAPER if (t, speed, 1, None) in rs]
+    if crack_tests:
+        parts = []
+        for t in crack_tests:
+            n = cracks(rs[(t, speed, 1, None)]["h5"], t, data_dir)
+            view = "side view" if t == "ucs" else "end view"
+            parts.append(f'set title "{NAME[t]}: {n} broken bonds ({view})"\nset size ratio -1\n'
+                         f'set xlabel "{"x" if t == "ucs" else "y"} (mm)"\nset ylabel "z (mm, loading axis)"\n'
+                         f'plot "{os.path.join(data_dir, t + "_spheres.dat")}" using 1:2 with points pt 7 ps 0.6 lc rgb "#cccccc" '
+                         f'title "spheres", "{os.path.join(data_dir, t + "_broken.dat")}" using 1:2 with points pt 7 ps 0.5 '
+                         f'lc rgb "#d95f02" title "broken bonds"\n')
+        gnuplot(os.path.join(cal, "cracks.png"), f"set multiplot layout 1,{len(parts)} title "
+                '"grey: spheres, orange: broken bonds (t = 0 positions)"\nunset key\n' + "".join(parts) + "unset multiplot\n",
+                size="1200,650")
+        lines += ["![cracks](cracks.png)", ""]
     write_atomic(os.path.join(cal, "report.md"), "\n".join(lines) + "\n")
     return 0
 

@@ -124,6 +124,10 @@ nlohmann::json run_measure_strength(const std::string& path, const std::string& 
   j["bonds"] = {{"initial", bonds.initial}, {"broken", bonds.broken}, {"tension", bonds.tension},
                 {"compression", bonds.compression}, {"shear", bonds.shear}};
   auto opt = [&](const char* name) { auto v = in.attr_f64(name); return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
+  const auto stop = in.attr_string("stop_reason");
+  j["stop_reason"] = stop ? nlohmann::json(*stop) : nlohmann::json(nullptr);
+  // A test that stopped before its force dropped may not have reached its peak.
+  j["peak_reached"] = stop ? nlohmann::json(*stop == "force_drop") : nlohmann::json(nullptr);
   j["platen_speed"] = opt("platen_speed");
   j["time_step"] = opt("time_step");
   auto prov = make_provenance("measure-strength", command_line, nullptr);

@@ -58,8 +58,12 @@ with h5py.File(path, "w") as h:
     h.attrs["specimen_length"] = 0.05
     if variant != "no-gap":
         h.attrs["platen_gap"] = 0.049
+    if variant == "max-strain":
+        h.attrs["stop_reason"] = "max_strain"
+    if variant == "good":
+        h.attrs["stop_reason"] = "force_drop"
 PY
-for v in good brazilian no-displacement nan short no-gap; do $PY "$W/make.py" "$W/$v.h5" $v || fail "make $v"; done
+for v in good brazilian max-strain no-displacement nan short no-gap; do $PY "$W/make.py" "$W/$v.h5" $v || fail "make $v"; done
 
 "$BIN/measure-strength" "$W/good.h5" -o "$W/good.json" >"$W/out" 2>"$W/err" || fail "good: exit $? ($(cat "$W/err"))"
 grep -Eq "^measure-strength: UCS 24\.4 MPa \(peak force 1\.2e\+04 N" "$W/out" || fail "summary: $(cat "$W/out")"
@@ -78,10 +82,16 @@ assert not bad, [(k, g[k], want[k]) for k in bad]
 assert g["strength_name"] == "UCS" and g["type"] == "uniaxial", g
 assert g["bonds"] == {"initial": 2, "broken": 1, "tension": 1, "compression": 0, "shear": 0}, g["bonds"]
 assert g["samples"] == 301 and g["specimen"]["particles"] == 3, g
+assert g["stop_reason"] == "force_drop" and g["peak_reached"] is True, g
+assert b["stop_reason"] is None and b["peak_reached"] is None, b
 # BTS = 2F / (π D t).
 assert abs(b["strength"] - 2 * 12e3 / (math.pi * 0.025 * 0.05)) < 1e-6 * b["strength"], b["strength"]
 assert b["strength_name"] == "BTS" and b["secant_modulus"] is None, b
 PY
+# A test that ended at max_strain: its strength is flagged as a lower bound.
+"$BIN/measure-strength" "$W/max-strain.h5" -o "$W/m.json" >"$W/out" 2>&1 || fail "max-strain: exit $?"
+grep -q "stopped by max_strain before the force dropped: a lower bound" "$W/out" || fail "max-strain summary: $(cat "$W/out")"
+$PY -c "import json,sys; j=json.load(open(sys.argv[1])); assert j['peak_reached'] is False, j" "$W/m.json" || fail "max-strain: peak_reached"
 # Every key the schema requires is there, and no other.
 $PY - "$W/good.json" "$SRC/docs/strength.schema.json" <<'PY' || fail "strength.json against its schema's keys"
 import json, sys

@@ -20,7 +20,11 @@ int main(int argc, char** argv) {
     cli::summary(tool.name(), j["strength_name"].get<std::string>() + " " + sig(j["strength"].get<double>() / 1e6) +
                                   " MPa (peak force " + sig(j["peak_force"].get<double>()) + " N at strain " +
                                   sig(j["strain_at_peak"].get<double>()) + ", top/bottom imbalance " +
-                                  sig(j["force_imbalance_at_peak"].get<double>()) + "), " +
+                                  sig(j["force_imbalance_at_peak"].get<double>()) + ")" +
+                                  (j["peak_reached"] == false ? ", stopped by " + j["stop_reason"].get<std::string>() +
+                                                                    " before the force dropped: a lower bound"
+                                                              : std::string()) +
+                                  ", " +
                                   sig(cli::seconds_since(start)) + " s");
   });
 }

@@ -53,6 +53,7 @@ asan: deps
 
 include pipelines/pipeline.mk
 include pipelines/convergence.mk
+include pipelines/calibration.mk
 
 clean:
 	rm -rf $(RESULTS)

@@ -13,6 +13,7 @@
 #include "cli/tool.hpp"
 #include "core/errors.hpp"
 #include "core/format.hpp"
+#include "sim/loading.hpp"
 #include "sim/run_simulate.hpp"
 
 using namespace dembreak;
@@ -28,9 +29,9 @@ int main(int argc, char** argv) {
   auto& app = tool.app();
   tool.add_input("assembly", request.assembly, "assembly.h5 from bond (or hand-written: /particles/{position,radius})");
   tool.add_output_option("impact.h5 to write");
-  app.add_option("--velocity", velocity, "Impact speed v (m/s), >= 0; 0 only when the assembly carries velocities")
-      ->required();
-  app.add_option("--angle", angle, "Impact angle theta from the plate (degrees), in (0, 90]")->required();
+  app.add_option("--velocity", velocity,
+                 "Impact speed v (m/s), >= 0; 0 only when the assembly carries velocities; none for a loading scene");
+  app.add_option("--angle", angle, "Impact angle theta from the plate (degrees), in (0, 90]; none for a loading scene");
   app.add_option("--end-time", end_time, "End time (s) after first contact [default: numerics.end_time]");
   app.add_option("--threads", setup.threads, "OpenMP threads; results are bitwise identical for any count")
       ->capture_default_str();
@@ -52,6 +53,13 @@ int main(int argc, char** argv) {
   return tool.run(argc, argv, [&] {
     const auto start = std::chrono::steady_clock::now();
     const Scene scene = tool.load_scene();
+    // A loading scene (docs/scene.md `loading`) is a platen test; any other scene an impact.
+    if (scene.loading && !(std::isnan(velocity) && std::isnan(angle)))
+      throw InputError("--velocity, --angle: a loading scene (" + scene.source + ": loading.type \"" +
+                       scene.loading->type + "\") takes no impact");
+    if (!scene.loading && (std::isnan(velocity) || std::isnan(angle)))
+      throw InputError("--velocity and --angle are required for an impact scene");
+    if (scene.loading) velocity = angle = 90;  // not used: passes the impact checks below
     if (!std::isfinite(velocity) || velocity < 0)
       throw InputError("--velocity: must be a finite number >= 0, got " + num(velocity));
     if (!(angle > 0 && angle <= 90)) throw InputError("--angle: must be in (0, 90] degrees, got " + num(angle));
@@ -75,6 +83,10 @@ int main(int argc, char** argv) {
       };
     cli::StderrProgress progress("simulate");
     request.progress = progress.callback();
+    if (scene.loading) {
+      const LoadingReport lr = run_loading(scene, request);
+      return cli::summary("simulate", loading_summary(lr, cli::seconds_since(start)));
+    }
     const SimulateReport r = run_simulate(scene, request);
     if (r.resumed_at_step > 0)
       std::cerr << "simulate: resumed from a checkpoint at step " << thousands(r.resumed_at_step) << "\n";

@@ -15,7 +15,9 @@ Two phases, each run by both codes on the same body, the same time step and the 
 - granular: the same spheres without bonds, the positions scaled towards the centroid by
   1 − 0.0025 so that neighbours touching in the packing overlap by 0.0025 (r_A + r_B) ≈ 0.005 r̄ (the
   granular body of bench/sim/engine_step_bench.cpp), at rest, no plate. Rate: contact-steps per
-  CPU-second (each code's own mean count of overlapping pairs over its samples × steps).
+  CPU-second, each code's own count of overlapping pairs integrated over the window between the two
+  step counts (simulate: its /history/contacts; LAMMPS: compute contact/atom in one extra, untimed
+  run sampled as often as simulate samples, so the timed runs do no sampling in between).
 
 Each code runs alternately at two step counts (default 200 and 1,200); the rate is the work
 difference over the CPU-time difference (user + system of the child, from wait4), so read-in,
@@ -154,15 +156,33 @@ class Case:
             got = int(f.attrs["steps"])
             if got != steps:
                 fail(f"{out}: simulate ran {got} steps, expected {steps}")
-            contacts = float(np.mean(f["/history/contacts"][()]))
+            samples = list(zip(f["/history/time"][()] / self.dt, f["/history/contacts"][()]))
+            contacts = window_integral(samples, self.args.steps[0], steps) if steps > self.args.steps[0] else 0.0
             broken = int(np.sum(f["/bonds/intact"][()] == 0)) if self.bonds else 0
+            # Steps in the window (SHORT, steps] in which each bond was evaluated: up to and including
+            # the step it failed in, whose end is break_time = t + Δt (docs/file-formats.md).
+            live = 0.0
+            if self.bonds:
+                fail_step = np.round(f["/bonds/break_time"][()] / self.dt)
+                fail_step = np.where(np.isnan(fail_step), steps, fail_step)
+                live = float(np.sum(np.clip(fail_step - self.args.steps[0], 0, steps - self.args.steps[0])))
             kinetic = float(f["/energy/kinetic"][-1])
         os.unlink(out)
-        return {"cpu": cpu, "wall": wall, "contacts": contacts, "broken": broken, "kinetic": kinetic}
+        return {"cpu": cpu, "wall": wall, "contacts": contacts, "broken": broken, "kinetic": kinetic, "live": live}
 
-    def run_lammps(self, steps, tag):
+    def lammps_contacts(self):
+        """Contact-steps in the window from one untimed LAMMPS run sampled every
+        numerics.energy_interval (simulate's sampling), so that the timed runs print nothing between
+        their first and last step."""
+        with open(self.scene, encoding="utf-8") as f:
+            interval = json.load(f).get("numerics", {}).get("energy_interval", 1e-5)
+        every = max(1, round(interval / self.dt))
+        rows = self.run_lammps(self.args.steps[1], "count", thermo=every)["rows"]
+        return window_integral([(r[0], r[2]) for r in rows], self.args.steps[0], self.args.steps[1])
+
+    def run_lammps(self, steps, tag, thermo=None):
         log = os.path.join(self.work, f"{self.name}_lmp_{tag}.log")
-        thermo = 400 if self.bonds == 0 else steps
+        thermo = thermo or steps
         cmd = [self.args.lmp, "-in", os.path.join(HERE, "in.impact"), "-var", "settings", self.settings,
                "-var", "dt", repr(self.dt), "-var", "steps", str(steps),
                "-var", "skin", repr(self.args.neighbor_skin * self.r_min), "-var", "thermo", str(thermo),
@@ -182,16 +202,24 @@ class Case:
                     rows.append([float(v) for v in w])
         if not rows or int(rows[-1][0]) != steps:
             fail(f"{log}: LAMMPS did not report step {steps}")
-        return {"cpu": cpu, "wall": wall, "contacts": statistics.fmean(r[2] for r in rows), "broken": 0,
-                "kinetic": rows[-1][3]}
+        return {"cpu": cpu, "wall": wall, "broken": 0, "kinetic": rows[-1][3], "rows": rows}
 
 
-def rate(case, short, long_, steps):
+def window_integral(samples, a, b):
+    """∫_a^b c(s) ds of the piecewise-linear interpolation of samples (step, count): contact-steps."""
+    total = 0.0
+    for (s0, c0), (s1, c1) in zip(samples, samples[1:]):
+        lo, hi = max(s0, a), min(s1, b)
+        if hi <= lo or s1 <= s0:
+            continue
+        at = lambda s: c0 + (c1 - c0) * (s - s0) / (s1 - s0)  # noqa: E731
+        total += 0.5 * (at(lo) + at(hi)) * (hi - lo)
+    return total
+
+
+def rate(case, short, long_, steps, contact_steps=None):
     """Work per CPU-second from the difference of the two step counts."""
-    if case.bonds:
-        work = case.bonds * (steps[1] - steps[0])
-    else:
-        work = long_["contacts"] * steps[1] - short["contacts"] * steps[0]
+    work = case.bonds * (steps[1] - steps[0]) if case.bonds else contact_steps
     dcpu = long_["cpu"] - short["cpu"]
     return work / dcpu if dcpu > 0 else float("nan")
 
@@ -257,20 +285,30 @@ def main(argv):
             unit = "contact-steps"
         print(f"\n{phase}: {case.particles} spheres, {case.bonds} bonds, dt {case.dt:.6g} s")
         reps = []
+        lammps_window = case.lammps_contacts() if not case.bonds else None
         for k in range(args.repeats):
             row = {}
             for code, fn in (("lammps", case.run_lammps), ("simulate", case.run_simulate)):
                 short = fn(args.steps[0], f"{k}s")
                 long_ = fn(args.steps[1], f"{k}l")
-                row[code] = {"short": short, "long": long_, "rate": rate(case, short, long_, args.steps)}
+                window = None
+                if not case.bonds:
+                    window = long_["contacts"] if code == "simulate" else lammps_window
+                    long_["window_contacts"] = window / (args.steps[1] - args.steps[0])
+                long_.pop("rows", None)
+                short.pop("rows", None)
+                row[code] = {"short": short, "long": long_, "rate": rate(case, short, long_, args.steps, window)}
             row["ratio"] = row["simulate"]["rate"] / row["lammps"]["rate"]
+            if case.bonds:  # the share of the counted bond-steps whose bond was still intact
+                row["live_fraction"] = row["simulate"]["long"]["live"] / (case.bonds * (args.steps[1] - args.steps[0]))
             reps.append(row)
             extra = ""
             if case.bonds:
-                extra = f", simulate broke {row['simulate']['long']['broken']} bonds by step {args.steps[1]}"
+                extra = (f", simulate broke {row['simulate']['long']['broken']} bonds by step {args.steps[1]}, "
+                         f"{row['live_fraction']:.1%} of the counted bond-steps intact")
             else:
-                extra = (f", mean contacts (long run) simulate {row['simulate']['long']['contacts']:.0f}, "
-                         f"LAMMPS {row['lammps']['long']['contacts']:.0f}")
+                extra = (f", mean contacts in the window: simulate {row['simulate']['long']['window_contacts']:.0f}, "
+                         f"LAMMPS {row['lammps']['long']['window_contacts']:.0f}")
             extra += (f", E_kin at step {args.steps[1]}: simulate {row['simulate']['long']['kinetic']:.5g} J, "
                       f"LAMMPS {row['lammps']['long']['kinetic']:.5g} J")
             print(f"  repeat {k + 1}: LAMMPS {row['lammps']['rate']:.3g}, simulate {row['simulate']['rate']:.3g} "

@@ -8,8 +8,11 @@ body is packed with `pack`; each smaller one is the central sphere of radius R c
 (one microstructure for all sizes); all are bonded with `bond` (both from --tools, default:
 SIMULATE's directory), built once into --workdir and reused.
 
-Each body runs the scene's 20 m/s normal impact, one thread, at two step counts (default 200 and
-1,200); cost per bond-step = (CPU_long − CPU_short) / (bonds × (steps_long − steps_short)), CPU =
+Each body runs the scene's 20 m/s normal impact with the bond strengths raised to 1e30 Pa
+(`--set`), one thread, at two step counts (default 200 and 1,200). Unbreakable bonds keep the work per
+step proportional to the bonds at every size: with the paper's strengths the small bodies lose most
+of their bonds within the window (1,019 bonds: 86 % broken by step 1,200) and a broken bond costs
+nothing, which would make them look cheap. Cost per bond-step = (CPU_long − CPU_short) / (bonds × (steps_long − steps_short)), CPU =
 user + system of the child (wait4), so reading, set-up and writing cancel; the median over the
 repeats. Peak RSS: ru_maxrss of the long run (the whole process: the binary and HDF5 included).
 Printed as a table; --tsv writes it for plot.sh.
@@ -79,19 +82,32 @@ def prepare(tools, scene_path, targets, work):
                              os.path.join(work, f"b{big:g}_pack.log"))
         print(f"  pack b{big:g}: {cpu:.1f} CPU-s, {wall:.1f} s wall, peak RSS {rss / 1024:.0f} MiB",
               file=sys.stderr, flush=True)
+    with h5py.File(mother, "r") as f:
+        x, r, m = f["/particles/position"][()], f["/particles/radius"][()], f["/particles/mass"][()]
     for t in targets:
         scene_file, radius = scene_for(scene_path, t, work)
         packing, assembly = os.path.join(work, f"b{t:g}_packing.h5"), os.path.join(work, f"b{t:g}_assembly.h5")
-        if t != big and not os.path.exists(packing):
-            with h5py.File(mother, "r") as f:
-                x, r = f["/particles/position"][()], f["/particles/radius"][()]
-                m = f["/particles/mass"][()]
+        if t == big:
+            if not os.path.exists(assembly):
+                run([os.path.join(tools, "bond"), scene_file, mother, "-o", assembly],
+                    os.path.join(work, f"b{t:g}_bond.log"))
+            bodies[t] = (scene_file, assembly, radius)
+            continue
+        # A cut-out has fewer bonds per sphere near its surface than the scene's R_0, B_0 predict:
+        # grow the cut radius by (target / bonds)^(1/3) until the count is within 5 % (≤ 8 tries).
+        for _ in range(8):
+            if os.path.exists(assembly):
+                with h5py.File(assembly, "r") as f:
+                    got = len(f["/bonds/particles"])
+                if abs(got / t - 1) <= 0.05:
+                    break
+                radius *= (t / got) ** (1 / 3)
+                os.unlink(assembly)
             keep = np.linalg.norm(x, axis=1) + r <= radius
             temp = f"{packing}.tmp.{os.getpid()}"
             with h5py.File(temp, "w") as f:
                 f["/particles/position"], f["/particles/radius"], f["/particles/mass"] = x[keep], r[keep], m[keep]
             os.replace(temp, packing)
-        if not os.path.exists(assembly):
             run([os.path.join(tools, "bond"), scene_file, packing, "-o", assembly], os.path.join(work, f"b{t:g}_bond.log"))
         bodies[t] = (scene_file, assembly, radius)
     return [bodies[t] for t in targets]
@@ -135,6 +151,7 @@ def main(argv):
     print(f"{'bonds':>9} {'spheres':>8} {'R (m)':>7} {'ns/bond-step':>12} {'spread':>7} {'peak RSS MiB':>12} "
           f"{'B/bond':>7} {'broken':>7}")
     env = dict(os.environ, OMP_NUM_THREADS="1")
+    unbreakable = [a for k in ("tensile", "compressive", "shear") for a in ("--set", f"bond.{k}_strength=1e30")]
     rows = []
     for (scene_file, assembly, radius), target in zip(bodies, targets):
         with h5py.File(assembly, "r") as f:
@@ -152,7 +169,7 @@ def main(argv):
             for steps in args.steps:
                 out = os.path.join(work, f"{tag}_run.h5")
                 c, _, m = run([simulate, scene_file, assembly, "--velocity", "20", "--angle", "90",
-                               "--end-time", repr(steps * dt), "--threads", "1", "-o", out],
+                               "--end-time", repr(steps * dt), "--threads", "1", "-o", out] + unbreakable,
                               os.path.join(work, f"{tag}_{steps}.log"), env)
                 cpu.append(c)
                 if steps == args.steps[1]:

@@ -14,7 +14,8 @@ step proportional to the bonds at every size: with the paper's strengths the sma
 of their bonds within the window (1,019 bonds: 86 % broken by step 1,200) and a broken bond costs
 nothing, which would make them look cheap. Cost per bond-step = (CPU_long − CPU_short) / (bonds × (steps_long − steps_short)), CPU =
 user + system of the child (wait4), so reading, set-up and writing cancel; the median over the
-repeats. Peak RSS: ru_maxrss of the long run (the whole process: the binary and HDF5 included).
+repeats. Peak RSS: GNU time's %M of the long run (the whole process: the binary, its libraries and
+HDF5 included, ≈ 18 MiB for the smallest body); also printed per added bond between sizes.
 Printed as a table; --tsv writes it for plot.sh.
 """
 import argparse
@@ -38,7 +39,14 @@ def fail(message):
 
 
 def run(command, log_path, env=None):
-    """(CPU seconds, wall seconds, peak RSS KiB) of the child; fails with the log's end on error."""
+    """(CPU seconds, wall seconds, peak RSS KiB) of the child; fails with the log's end on error.
+
+    The child runs under GNU time, whose %M is the peak RSS of the command alone: a child forked
+    straight from this Python process would report Python's own RSS (~50 MiB) as its ru_maxrss,
+    because Linux carries the pre-exec peak over. The CPU time from wait4 includes GNU time's waited
+    child, so it is the command's (plus GNU time's ~1 ms)."""
+    rss_file = f"{log_path}.rss"
+    command = ["/usr/bin/time", "-f", "%M", "-o", rss_file] + command
     with open(log_path, "w", encoding="utf-8") as log:
         start = time.monotonic()
         proc = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, env=env)
@@ -49,7 +57,10 @@ def run(command, log_path, env=None):
         with open(log_path, encoding="utf-8", errors="replace") as f:
             tail = "".join(f.readlines()[-10:])
         fail(f"{' '.join(command)} exited {code}; the end of {log_path}:\n{tail}")
-    return usage.ru_utime + usage.ru_stime, wall, usage.ru_maxrss
+    with open(rss_file, encoding="utf-8") as f:
+        rss = int(f.read().split()[-1])
+    os.unlink(rss_file)
+    return usage.ru_utime + usage.ru_stime, wall, rss
 
 
 def scene_for(scene_path, bonds_target, work):

@@ -32,12 +32,16 @@ set multiplot layout 1, 2
 set title "simulate: CPU time per bond-step (one thread)"
 set ylabel "ns per bond-step"
 set yrange [0:*]
+set offsets 0, 0, graph 0.25, 0
+set key bottom right
 m = $median
 plot '+' using 1:(m*0.8):(m*1.2) with filledcurves lc rgb "#eeeeee" title "±20 % of the first median", \
      ${plots_cost%, }
 set title "peak RSS per bond"
 set ylabel "bytes per bond"
 set logscale y
+set offsets 0, 0, 0, 0
+set key top right
 set yrange [*:*]
 plot ${plots_mem%, }, 1024 with lines dt 2 lc rgb "#666666" title "1 KiB"
 unset multiplot

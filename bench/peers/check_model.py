@@ -86,6 +86,7 @@ def hertz_with_damping(E_star, R, m, e, delta, vn):
 def main(argv):
     p = argparse.ArgumentParser(prog="check_model.py", description=__doc__.split("\n\n")[0].split(": ", 1)[1])
     p.add_argument("--lmp", default=shutil.which("lmp") or "lmp")
+    p.add_argument("--version", action="version", version="check_model.py (dembreak) 0.1.0")
     args = p.parse_args(argv[1:])
     s = ex.read_scene(SCENE)
     # The plate check needs the plate; the pair checks are run on a plate-free copy.

@@ -1,11 +1,13 @@
 // simulate SCENE assembly.h5 --velocity V --angle DEG -o impact.h5: one oblique impact
 // (docs/tools/simulate.md). The CLI only; the run is run_simulate() in lib/sim.
 #include <omp.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 
@@ -19,6 +21,16 @@
 using namespace dembreak;
 
 int main(int argc, char** argv) {
+  // OpenMP threads wait passively (sleep) at barriers unless the user chose otherwise: spinning
+  // threads on shared cores made two threads 4-12x slower than one (bench/README.md "Threads"),
+  // while passive waiting cost 10 % on an idle machine. libgomp reads the variable when it is
+  // loaded, before main, so the process re-executes itself once with it set.
+  if (!std::getenv("OMP_WAIT_POLICY") && std::getenv("DEMBREAK_REEXEC") == nullptr) {
+    setenv("OMP_WAIT_POLICY", "passive", 1);
+    setenv("DEMBREAK_REEXEC", "1", 1);
+    execv("/proc/self/exe", argv);  // returns only on failure: then run with the default policy
+  }
+  unsetenv("DEMBREAK_REEXEC");
   cli::Tool tool("simulate", "Oblique impact of a bonded assembly on a rigid plate (EBPM bonds, Hertz-Mindlin contacts)");
   tool.add_scene_options();
   SimulateRequest request;

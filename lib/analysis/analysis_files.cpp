@@ -61,6 +61,7 @@ void check_masses(const H5Reader& in, const std::string& dataset, const std::vec
 }  // namespace
 
 ImpactState read_impact_state(const H5Reader& in) {
+  in.require_kind("an impact.h5 from simulate", {"simulate"});
   ImpactState s;
   s.path = in.path();
   s.position = in.read_vec3("/particles/position");
@@ -160,6 +161,7 @@ std::string fragments_digest(const std::vector<std::int64_t>& fragment) {
 }
 
 FragmentsData read_fragments(const H5Reader& in, const ImpactState& impact) {
+  in.require_kind("a fragments.h5 from label-fragments", {"label-fragments"});
   FragmentsData f;
   f.path = in.path();
   const auto n = static_cast<std::int64_t>(impact.particle_count());
@@ -193,6 +195,7 @@ FragmentsData read_fragments(const H5Reader& in, const ImpactState& impact) {
 }
 
 SizesData read_sizes(const H5Reader& in, const FragmentsData& fragments, const ImpactState& impact) {
+  in.require_kind("a sizes.h5 from fit-ellipsoid", {"fit-ellipsoid"});
   SizesData s;
   s.path = in.path();
   const auto count = static_cast<std::int64_t>(fragments.count());
@@ -204,7 +207,9 @@ SizesData read_sizes(const H5Reader& in, const FragmentsData& fragments, const I
   check_digest(in, "impact_digest", impact.digest, "impact file " + impact.path);
   check_digest(in, "fragments_digest", fragments.digest, "fragments file " + fragments.path);
   s.semi_axes = in.read_vec3("/sizes/semi_axes", count);
+  check_finite(in, "/sizes/semi_axes", s.semi_axes);
   s.d1 = in.read_f64("/sizes/D1", count);
+  check_positive(in, "/sizes/D1", s.d1);
   s.d2 = in.read_f64("/sizes/D2", count);
   check_positive(in, "/sizes/D2", s.d2);
   s.mass = in.read_f64("/sizes/mass", count);

@@ -6,6 +6,7 @@
 
 #include "core/errors.hpp"
 #include "dembreak/version.hpp"
+#include "io/atomic_file.hpp"
 
 namespace dembreak::cli {
 
@@ -40,6 +41,19 @@ void Tool::add_output_option(std::string what) {
   app_.add_option("-o,--output", output_, std::move(what))->required()->type_name("FILE");
 }
 
+void Tool::also_writes(std::function<std::vector<std::string>()> paths) { extra_outputs_.push_back(std::move(paths)); }
+
+void Tool::also_creates_folder(std::function<std::string()> folder) { extra_folders_.push_back(std::move(folder)); }
+
+void Tool::check_outputs() const {
+  if (!output_.empty()) check_output_path(output_);
+  for (const auto& paths : extra_outputs_)
+    for (const auto& p : paths())
+      if (!p.empty()) check_output_path(p);
+  for (const auto& folder : extra_folders_)
+    if (const auto f = folder(); !f.empty()) check_output_folder(f);
+}
+
 Scene Tool::load_scene() const { return dembreak::load_scene(scene_path_, overrides_); }
 
 int Tool::run(int argc, char** argv, const std::function<void()>& body) {
@@ -58,10 +72,12 @@ int Tool::run(int argc, char** argv, const std::function<void()>& body) {
     return 2;
   }
   if (debug_) {
+    check_outputs();
     body();
     return 0;
   }
   try {
+    check_outputs();
     body();
     return 0;
   } catch (const InputError& e) {

@@ -28,13 +28,19 @@ class Tool {
   void add_override_option(std::vector<std::string>& overrides, std::string what);
   /// Adds `-o,--output FILE` (required).
   void add_output_option(std::string what);
+  /// Further files the tool writes (asked for after parsing; empty strings are skipped).
+  void also_writes(std::function<std::vector<std::string>()> paths);
+  /// A folder the tool creates or writes into (asked for after parsing; "" for none).
+  void also_creates_folder(std::function<std::string()> folder);
   /// Loads the scene named on the command line with its overrides (after parsing).
   Scene load_scene() const;
 
   const std::string& output() const { return output_; }
   const std::string& command_line() const { return command_line_; }
 
-  /// Parses argv and runs `body`; returns the exit code. Exit codes are listed in --help.
+  /// Parses argv, checks that every output (the -o file, also_writes, also_creates_folder) can be
+  /// written (exit 2 naming the path when not: a mistyped folder is found before the work, not
+  /// after it), then runs `body`; returns the exit code. Exit codes are listed in --help.
   int run(int argc, char** argv, const std::function<void()>& body);
 
  private:
@@ -44,7 +50,10 @@ class Tool {
   std::vector<std::string> overrides_;
   std::string output_;
   std::string command_line_;
+  std::vector<std::function<std::vector<std::string>()>> extra_outputs_;
+  std::vector<std::function<std::string()>> extra_folders_;
   bool debug_ = false;
+  void check_outputs() const;
 };
 
 /// Prints the one-line success summary on stdout (`pack: 25,936 spheres, …`).

@@ -37,6 +37,16 @@ bool same(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(std::a
 
 PsdCase case_from_psd(const nlohmann::json& psd, const std::string& file, bool need_size, bool need_impact_number) {
   if (!psd.is_object()) throw InputError(file + ": must be a JSON object (a psd.json from size-distribution)");
+  if (const auto p = psd.find("provenance"); p != psd.end() && p->is_object()) {
+    // Another dembreak tool's JSON (master-curve.json) is refused; other writers (scripts) pass.
+    const auto t = p->find("tool");
+    if (t != p->end() && t->is_string() && t->get<std::string>() != "size-distribution") {
+      const std::string tool = t->get<std::string>();
+      for (const char* other : {"pack", "bond", "simulate", "label-fragments", "fit-ellipsoid", "fit-master-curve"})
+        if (tool == other)
+          throw InputError(file + ": provenance.tool: is \"" + tool + "\", not \"size-distribution\" (give psd.json files)");
+    }
+  }
   PsdCase c;
   c.impact.file = file;
   c.impact.velocity = number(psd, file, "velocity");
@@ -63,6 +73,16 @@ PsdCase case_from_psd(const nlohmann::json& psd, const std::string& file, bool n
   return c;
 }
 
+namespace {
+std::optional<std::string> scene_sha256(const nlohmann::json& psd) {
+  const auto p = psd.find("provenance");
+  if (p == psd.end() || !p->is_object()) return std::nullopt;
+  const auto s = p->find("scene_sha256");
+  if (s == p->end() || !s->is_string()) return std::nullopt;
+  return s->get<std::string>();
+}
+}  // namespace
+
 PsdInputs read_psd_files(const std::vector<std::string>& paths, std::optional<double> size_override,
                          std::optional<double> impact_number_override) {
   if (paths.empty()) throw InputError("no psd.json files given: pass one per impact case (normal and oblique)");
@@ -71,9 +91,20 @@ PsdInputs read_psd_files(const std::vector<std::string>& paths, std::optional<do
     require(*impact_number_override >= 1 && std::floor(*impact_number_override) == *impact_number_override, "--impact-number",
             "k", "must be an integer >= 1", *impact_number_override);
   PsdInputs in;
-  std::string size_from, k_from;
+  std::string size_from, k_from, scene_from, scene_sha;
   for (const auto& path : paths) {
-    const PsdCase c = case_from_psd(read_json(path), path, !size_override, !impact_number_override);
+    const auto doc = read_json(path);
+    const PsdCase c = case_from_psd(doc, path, !size_override, !impact_number_override);
+    // One master curve is one material and body: every case must descend from the same scene file
+    // (provenance.scene_sha256, recorded when the impact named its scene).
+    if (const auto sha = scene_sha256(doc)) {
+      if (scene_from.empty()) {
+        scene_sha = *sha, scene_from = path;
+      } else if (*sha != scene_sha) {
+        throw InputError(path + ": provenance.scene_sha256: comes from another scene (" + sha->substr(0, 12) +
+                         "…) than " + scene_from + " (" + scene_sha.substr(0, 12) + "…)");
+      }
+    }
     in.cases.push_back(c.impact);
     if (!size_override) {
       if (size_from.empty()) {

@@ -1,14 +1,34 @@
 #include "io/atomic_file.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
-#include <fstream>
 
 #include "core/errors.hpp"
 
 namespace dembreak {
+namespace {
+
+std::string folder_of(const std::string& path) {
+  const auto parent = std::filesystem::path(path).parent_path();
+  return parent.empty() ? std::string(".") : parent.string();
+}
+
+/// Creates and removes an empty file in `folder`; the errno of the failure, or 0.
+int probe(const std::string& folder) {
+  const std::string p = (std::filesystem::path(folder) / (".dembreak-probe." + std::to_string(::getpid()))).string();
+  const int fd = ::open(p.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) return errno;
+  ::close(fd);
+  ::unlink(p.c_str());
+  return 0;
+}
+
+}  // namespace
 
 AtomicFile::AtomicFile(std::string target) : target_(std::move(target)) {
   if (target_.empty()) throw InputError("output path is empty");
@@ -22,22 +42,72 @@ AtomicFile::~AtomicFile() {
   if (!committed_) std::remove(temp_.c_str());
 }
 
+void AtomicFile::write(std::string_view bytes) {
+  const int fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw RunError(target_ + ": cannot create " + temp_ + ": " + std::strerror(errno));
+  auto fail = [&](const char* what) {
+    const int err = errno;
+    ::close(fd);
+    std::remove(temp_.c_str());
+    throw RunError(target_ + ": " + what + ": " + std::strerror(err));
+  };
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ::ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) fail("write failed");
+    if (n == 0) {  // cannot happen for a regular file; do not loop forever if it does
+      errno = EIO;
+      fail("write failed");
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  // On disk before the rename, so that the final name never points at missing data after a crash.
+  if (::fsync(fd) != 0 && errno != EINVAL && errno != EROFS) fail("sync failed");
+  if (::close(fd) != 0) {
+    const int err = errno;
+    std::remove(temp_.c_str());
+    throw RunError(target_ + ": close failed: " + std::strerror(err));
+  }
+}
+
 void AtomicFile::commit() {
   if (std::rename(temp_.c_str(), target_.c_str()) != 0)
-    throw RunError(target_ + ": cannot rename " + temp_ + " into place");
+    throw RunError(target_ + ": cannot rename " + temp_ + " into place: " + std::strerror(errno));
   committed_ = true;
 }
 
 void write_text_atomic(const std::string& path, const std::string& text) {
   AtomicFile out(path);
-  {
-    std::ofstream f(out.temp_path(), std::ios::binary);
-    if (!f) throw RunError(path + ": cannot write " + out.temp_path());
-    f << text;
-    f.flush();
-    if (!f) throw RunError(path + ": write failed");
-  }
+  out.write(text);
   out.commit();
+}
+
+void check_output_path(const std::string& path) {
+  namespace fs = std::filesystem;
+  if (path.empty()) throw InputError("output path is empty");
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw InputError(path + ": is a folder, not a file");
+  const std::string folder = folder_of(path);
+  if (!fs::exists(folder, ec)) throw InputError(path + ": output folder " + folder + " does not exist");
+  if (!fs::is_directory(folder, ec)) throw InputError(path + ": " + folder + " is not a folder");
+  if (const int err = probe(folder))
+    throw InputError(path + ": cannot write in the output folder " + folder + ": " + std::strerror(err));
+}
+
+void check_output_folder(const std::string& folder) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::exists(folder, ec)) {
+    if (!fs::is_directory(folder, ec)) throw InputError(folder + ": exists and is not a folder");
+    if (const int err = probe(folder)) throw InputError(folder + ": cannot write in this folder: " + std::strerror(err));
+    return;
+  }
+  fs::path ancestor = fs::path(folder).parent_path();
+  while (!ancestor.empty() && !fs::exists(ancestor, ec)) ancestor = ancestor.parent_path();
+  const std::string a = ancestor.empty() ? std::string(".") : ancestor.string();
+  if (!fs::is_directory(a, ec)) throw InputError(folder + ": cannot be created: " + a + " is not a folder");
+  if (const int err = probe(a)) throw InputError(folder + ": cannot be created in " + a + ": " + std::strerror(err));
 }
 
 }  // namespace dembreak

@@ -133,6 +133,27 @@ std::vector<std::int64_t> H5Reader::read_int(const std::string& dataset, std::in
   return out;
 }
 
+void H5Reader::require_kind(const std::string& expected, std::initializer_list<const char*> tools) const {
+  std::optional<std::string> tool;
+  try {
+    tool = attr_string("tool");
+  } catch (const InputError&) {
+    throw InputError(path_ + ": attribute tool: must be a string naming the dembreak tool that wrote it");
+  }
+  if (!tool) return;
+  for (const char* t : tools)
+    if (*tool == t) return;
+  static const std::pair<const char*, const char*> kinds[] = {{"pack", "a packing.h5"},
+                                                              {"bond", "an assembly.h5"},
+                                                              {"simulate", "an impact.h5"},
+                                                              {"label-fragments", "a fragments.h5"},
+                                                              {"fit-ellipsoid", "a sizes.h5"}};
+  std::string kind = "a file";
+  for (const auto& [t, k] : kinds)
+    if (*tool == t) kind = k;
+  throw InputError(path_ + ": is " + kind + " (written by " + *tool + "), not " + expected);
+}
+
 std::optional<std::string> H5Reader::attr_string(const std::string& name) const {
   if (H5Aexists(file_, name.c_str()) <= 0) return std::nullopt;
   Handle a{H5Aopen(file_, name.c_str(), H5P_DEFAULT), H5Aclose};
@@ -173,13 +194,20 @@ std::optional<std::int64_t> H5Reader::attr_int(const std::string& name) const {
 
 H5Writer::H5Writer(const std::string& path) : out_(path) {
   silence_hdf5();
-  file_ = H5Fcreate(out_.temp_path().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  // The file is built in memory (the core driver, no backing store) and written to disk in one
+  // checked write at commit(): a full disk or any other I/O error then surfaces as a failed
+  // write() naming the file, and never inside HDF5, whose close of a file that failed to flush
+  // leaves a half-closed file behind that crashes the library at exit.
+  Handle fapl{H5Pcreate(H5P_FILE_ACCESS), H5Pclose};
+  if (fapl.id < 0 || H5Pset_fapl_core(fapl.id, 1 << 20, 0) < 0)
+    throw RunError(path + ": cannot set up the HDF5 file in memory");
+  file_ = H5Fcreate(out_.temp_path().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id);
   if (file_ < 0) throw RunError(path + ": cannot create " + out_.temp_path());
   attr("format_version", hdf5_format_version);
 }
 
 H5Writer::~H5Writer() {
-  if (file_ >= 0) H5Fclose(file_);
+  if (file_ >= 0) H5Fclose(file_);  // in memory only: nothing reaches the disk
 }
 
 void H5Writer::write_raw(const std::string& dataset, hid_t mem_type, hid_t file_type, const void* data,
@@ -263,11 +291,16 @@ void H5Writer::attr(const std::string& name, std::int64_t value, const std::stri
 }
 
 void H5Writer::commit() {
-  if (H5Fclose(file_) < 0) {
-    file_ = -1;
-    throw RunError(out_.target() + ": closing the HDF5 file failed");
-  }
+  if (H5Fflush(file_, H5F_SCOPE_GLOBAL) < 0) throw RunError(out_.target() + ": flushing the HDF5 file failed");
+  const ssize_t size = H5Fget_file_image(file_, nullptr, 0);
+  if (size < 0) throw RunError(out_.target() + ": cannot take the HDF5 file image");
+  std::string image(static_cast<std::size_t>(size), '\0');
+  if (H5Fget_file_image(file_, image.data(), image.size()) != size)
+    throw RunError(out_.target() + ": cannot take the HDF5 file image");
+  const hid_t f = file_;
   file_ = -1;
+  if (H5Fclose(f) < 0) throw RunError(out_.target() + ": closing the HDF5 file failed");
+  out_.write(image);
   out_.commit();
 }
 

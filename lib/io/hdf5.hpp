@@ -5,6 +5,7 @@
 #include <hdf5.h>
 
 #include <cstdint>
+#include <initializer_list>
 #include <memory>
 #include <optional>
 #include <string>
@@ -40,6 +41,11 @@ class H5Reader {
   std::vector<std::int64_t> read_int(const std::string& dataset, std::int64_t expected_rows = -1,
                                      int cols = 1) const;
 
+  /// Rejects a dembreak file of another kind: when the root attribute `tool` is present it must
+  /// be one of `tools`, else InputError "<path>: is a fragments.h5 (written by label-fragments),
+  /// not <expected>". Hand-written files (no `tool`) pass.
+  void require_kind(const std::string& expected, std::initializer_list<const char*> tools) const;
+
   std::optional<std::string> attr_string(const std::string& name) const;
   std::optional<double> attr_f64(const std::string& name) const;
   std::optional<std::int64_t> attr_int(const std::string& name) const;
@@ -52,7 +58,8 @@ class H5Reader {
 
 class H5Writer {
  public:
-  /// Creates `<path>.tmp.<pid>`; commit() renames it onto `path`.
+  /// Builds the file in memory; commit() writes it to `<path>.tmp.<pid>` and renames that onto
+  /// `path`. A writer destroyed without commit() leaves nothing on disk.
   explicit H5Writer(const std::string& path);
   ~H5Writer();
   H5Writer(const H5Writer&) = delete;
@@ -70,7 +77,8 @@ class H5Writer {
   void attr(const std::string& name, double value, const std::string& object = "/");
   void attr(const std::string& name, std::int64_t value, const std::string& object = "/");
 
-  /// Closes the file and renames it into place.
+  /// Writes the file (RunError naming it and the reason on a full disk or another I/O error,
+  /// leaving nothing behind) and renames it into place.
   void commit();
   const std::string& path() const { return out_.target(); }
 

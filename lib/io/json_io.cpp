@@ -15,7 +15,7 @@ nlohmann::json read_json(const std::string& path) {
   buf << in.rdbuf();
   try {
     return nlohmann::json::parse(buf.str());
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for 1e999
     throw InputError(path + ": not valid JSON: " + e.what());
   }
 }

@@ -23,7 +23,9 @@ void require_finite(const std::string& file, const std::string& dataset, const V
 
 Assembly read_assembly(const std::string& path, const Scene& scene, double max_overlap_fraction) {
   const H5Reader in(path);
+  in.require_kind("an assembly.h5 from bond (or a packing.h5 from pack)", {"bond", "pack"});
   Assembly a;
+  a.seed = in.attr_int("seed");
   a.position = in.read_vec3("/particles/position");
   const auto n = static_cast<std::int64_t>(a.position.size());
   if (n == 0) throw InputError(path + ": dataset /particles/position: holds no particles");

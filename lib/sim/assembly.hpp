@@ -2,6 +2,7 @@
 // The input of `simulate`: spheres and (optionally) bonds, as `bond` writes them or as a user
 // writes them by hand (DESIGN §2: only /particles/{position,radius} are required).
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,7 @@ struct Assembly {
   std::vector<std::int64_t> bond_pairs;  // flattened M×2, i ≠ j, each pair once
   std::vector<double> bond_radius;       // r_b (file, else λ min(rA, rB))
   std::vector<double> bond_length;       // L_b (file, else the distance at t = 0)
+  std::optional<std::int64_t> seed;      // root attribute `seed`: the seed `pack` used (absent by hand)
   std::size_t size() const { return radius.size(); }
   std::size_t bond_count() const { return bond_radius.size(); }
 };

@@ -6,6 +6,7 @@
 
 #include "bond/bond.hpp"
 #include "cli/tool.hpp"
+#include "core/errors.hpp"
 #include "core/format.hpp"
 #include "io/hdf5.hpp"
 #include "io/provenance.hpp"
@@ -21,12 +22,18 @@ int main(int argc, char** argv) {
     const auto start = std::chrono::steady_clock::now();
     const Scene scene = tool.load_scene();
     const H5Reader in(packing);
+    in.require_kind("a packing.h5 from pack", {"pack"});
     const Vec3Array x = in.read_vec3("/particles/position");
+    if (x.empty()) throw InputError(packing + ": dataset /particles/position: holds no particles");
     const std::vector<double> r = in.read_f64("/particles/radius", static_cast<std::int64_t>(x.size()));
     check_particles(x, r, packing);
     std::vector<double> mass;
     if (in.has("/particles/mass")) {
       mass = in.read_f64("/particles/mass", static_cast<std::int64_t>(x.size()));
+      for (std::size_t i = 0; i < mass.size(); ++i)
+        if (!(mass[i] > 0) || !std::isfinite(mass[i]))
+          throw InputError(packing + ": dataset /particles/mass: must be finite and > 0, got " + num(mass[i]) +
+                           " at index " + std::to_string(i));
     } else {  // a hand-written packing: solid spheres of the scene's density (DESIGN §4)
       for (double ri : r) mass.push_back(4.0 / 3.0 * std::numbers::pi * ri * ri * ri * scene.particle.density);
     }
@@ -43,6 +50,7 @@ int main(int argc, char** argv) {
     // Own provenance first; then the packing's scene attributes (scene, scene_name, seed …) so the
     // file names the scene and seed its particles descend from. The bond scene is kept apart.
     Provenance prov = make_provenance("bond", tool.command_line(), &scene);
+    prov.parameters.erase("seed");  // the seed is the packing's (copied below), not the bond scene's
     prov.parameters["packing"] = packing;
     prov.parameters["bond_scene_file"] = scene.source;
     prov.parameters["bond_scene_sha256"] = scene.sha256;

@@ -43,6 +43,8 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
 
+  tool.also_writes([&] { return plots; });
+
   return tool.run(argc, argv, [&] {
     const auto start = std::chrono::steady_clock::now();
     const fit::PsdInputs in = fit::read_psd_files(inputs, size, impact_number);

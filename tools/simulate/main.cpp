@@ -4,6 +4,7 @@
 #include <chrono>
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 
 #include "cli/progress.hpp"
@@ -38,6 +39,10 @@ int main(int argc, char** argv) {
   app.add_option("--neighbor-skin", setup.neighbor_skin, "Verlet skin as a fraction of the smallest radius")
       ->capture_default_str();
   app.add_flag("--explain", explain, "Print which physics terms the scene enables, and why, on stderr");
+  tool.also_creates_folder([&] {  // SnapshotWriter's <stem>_snapshots/, checked before the run
+    const std::filesystem::path out(tool.output());
+    return setup.snapshots > 0 ? (out.parent_path() / (out.stem().string() + "_snapshots")).string() : std::string();
+  });
 
   return tool.run(argc, argv, [&] {
     const auto start = std::chrono::steady_clock::now();
@@ -76,6 +81,7 @@ int main(int argc, char** argv) {
       });
     }
     auto provenance = make_provenance("simulate", tool.command_line(), &scene);
+    if (assembly.seed) provenance.parameters["seed"] = *assembly.seed;  // the packing's, not the scene's
     provenance.parameters["threads"] = setup.threads;
     provenance.parameters["neighbor_skin"] = setup.neighbor_skin;
     write_impact(tool.output(), engine, setup, provenance);

@@ -2,10 +2,12 @@
 
 #include <fcntl.h>
 #include <spawn.h>
+#include <sys/statvfs.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -133,6 +135,29 @@ void run_gnuplot(const std::string& script) {
                    (WIFEXITED(status) ? "exit " + std::to_string(WEXITSTATUS(status)) : std::string("killed")) +
                    "): " + msg);
   }
+}
+
+void check_figure_complete(const std::string& path, const std::string& target, bool svg) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string bytes = text.str();
+  bool whole = false;
+  if (svg) {
+    while (!bytes.empty() && std::isspace(static_cast<unsigned char>(bytes.back()))) bytes.pop_back();
+    whole = bytes.size() >= 6 && bytes.compare(bytes.size() - 6, 6, "</svg>") == 0;
+  } else {
+    static const std::string iend("IEND\xae\x42\x60\x82", 8);
+    whole = bytes.size() >= 16 && bytes.compare(0, 4, "\x89PNG") == 0 && bytes.compare(bytes.size() - 8, 8, iend) == 0;
+  }
+  if (whole) return;
+  // gnuplot gives no reason; a truncated figure on a (nearly) full file system has this one.
+  struct statvfs fs {};
+  const auto folder = std::filesystem::path(path).parent_path();
+  const bool full = ::statvfs(folder.empty() ? "." : folder.c_str(), &fs) == 0 &&
+                    static_cast<double>(fs.f_bavail) * static_cast<double>(fs.f_frsize) < 1 << 20;
+  throw RunError(target + ": gnuplot wrote an incomplete figure (" + std::to_string(bytes.size()) + " bytes)" +
+                 (full ? ": No space left on device" : ""));
 }
 
 }  // namespace dembreak::fit

@@ -16,4 +16,8 @@ std::string master_curve_plot_script(const MasterCurveFit& fit, std::span<const 
 /// messages are in the error text).
 void run_gnuplot(const std::string& script);
 
+/// gnuplot does not report a failed write (a full disk): throws RunError naming `target` unless
+/// `path` is a whole PNG (ends with its IEND chunk) or SVG (ends with </svg>).
+void check_figure_complete(const std::string& path, const std::string& target, bool svg);
+
 }  // namespace dembreak::fit

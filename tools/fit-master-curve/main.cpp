@@ -60,6 +60,7 @@ int main(int argc, char** argv) {
       const bool svg = plot.size() >= 4 && plot.compare(plot.size() - 4, 4, ".svg") == 0;
       fit::run_gnuplot(std::string("fmt = '") + (svg ? "svg" : "png") + "'\n" +
                        fit::master_curve_plot_script(result, in.cases, figures.back()->temp_path()));
+      fit::check_figure_complete(figures.back()->temp_path(), plot, svg);
     }
     write_text_atomic(tool.output(), doc.dump(2) + "\n");  // NaN/inf (undetermined) are written as null
     for (auto& f : figures) f->commit();

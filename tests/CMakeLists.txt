@@ -38,7 +38,11 @@ file(GLOB tool_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/*.sh)
 foreach(script ${tool_tests})
   get_filename_component(stem ${script} NAME_WE)
   add_test(NAME tools:${stem} COMMAND bash ${script} ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
-  set_tests_properties(tools:${stem} PROPERTIES LABELS tools)
+  if(stem MATCHES "^slow_")  # long fault and endurance runs: ctest -L slow
+    set_tests_properties(tools:${stem} PROPERTIES LABELS slow TIMEOUT 3600)
+  else()
+    set_tests_properties(tools:${stem} PROPERTIES LABELS tools)
+  endif()
 endforeach()
 
 file(GLOB e2e_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/*.sh)
@@ -47,3 +51,7 @@ foreach(script ${e2e_tests})
   add_test(NAME e2e:${stem} COMMAND bash ${script} ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
   set_tests_properties(e2e:${stem} PROPERTIES LABELS e2e TIMEOUT 1200)
 endforeach()
+
+# Fuzz harnesses (tests/fuzz): replayed over their seed corpora and kept findings in every build,
+# fuzzed for real with -DDEMBREAK_FUZZ=ON (label "fuzz").
+add_subdirectory(fuzz)

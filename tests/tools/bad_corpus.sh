@@ -1,0 +1,37 @@
+#!/bin/bash
+# The bad-input corpus (tests/data/bad/manifest.tsv, made by tests/data/bad/make_corpus.py) from
+# the outside: every case exits 2 with `<tool>: error: ` and its message on stderr (naming the
+# case's file), prints nothing on stdout, and leaves no output or temporary file behind.
+set -u
+BIN=$(cd "$1" && pwd)
+SRC=$(cd "$2" && pwd)
+BAD=$SRC/tests/data/bad
+WORK=$(mktemp -d)
+trap 'rm -rf "$WORK"' EXIT
+fails=0 ran=0
+fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+
+while IFS=$'\t' read -r name tool args message; do
+  case "$name" in '#'* | '') continue ;; esac
+  ran=$((ran + 1))
+  rm -rf "$WORK/out"
+  mkdir -p "$WORK/out"
+  args=${args//@GOOD\//$BAD/corpus/good/}
+  args=${args//@CASE\//$BAD/corpus/}
+  args=${args//@OUT@/$WORK/out/result}
+  args=${args//@/}
+  file=$(echo "$args" | tr ' ' '\n' | grep -F "$BAD/corpus/$name." | head -n 1)
+  # shellcheck disable=SC2086  # the arguments are words without spaces
+  (cd "$WORK" && timeout 60 "$BIN/$tool" $args >"$WORK/stdout" 2>"$WORK/stderr")
+  rc=$?
+  [ "$rc" = 2 ] || fail "$name: $tool exit $rc, expected 2: $(head -c 400 "$WORK/stderr")"
+  grep -qF -- "$tool: error: " "$WORK/stderr" || fail "$name: no '$tool: error: ' prefix: $(head -c 400 "$WORK/stderr")"
+  grep -qF -- "$message" "$WORK/stderr" || fail "$name: stderr lacks '$message': $(head -c 400 "$WORK/stderr")"
+  [ -z "$file" ] || grep -qF -- "$file" "$WORK/stderr" || fail "$name: the message does not name $file"
+  [ ! -s "$WORK/stdout" ] || fail "$name: wrote on stdout: $(head -c 200 "$WORK/stdout")"
+  [ -z "$(ls -A "$WORK/out")" ] || fail "$name: left $(ls -A "$WORK/out")"
+done <"$BAD/manifest.tsv"
+
+[ "$ran" -ge 60 ] || fail "only $ran cases in the corpus"
+echo "bad_corpus: $ran cases, $fails failures"
+[ "$fails" = 0 ]

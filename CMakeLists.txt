@@ -13,6 +13,7 @@ endif()
 option(DEMBREAK_WERROR "Treat warnings as errors (on in CI)" OFF)
 option(DEMBREAK_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(DEMBREAK_BENCHMARKS "Build the Google Benchmark kernels in bench/" ON)
+option(DEMBREAK_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang only; see docs/testing.md)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast)
 # sqrt as one instruction (no errno; dembreak never reads errno). IEEE results are unchanged.
@@ -23,6 +24,12 @@ endif()
 if(DEMBREAK_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(DEMBREAK_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "DEMBREAK_FUZZ needs clang (libFuzzer): CC=clang CXX=clang++ cmake -DDEMBREAK_FUZZ=ON ...")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)  # coverage feedback from the whole library
 endif()
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -1,0 +1,42 @@
+# libFuzzer harnesses of the readers (docs/testing.md, "Fuzzing"). Each fuzz_<name>.cpp defines
+# LLVMFuzzerTestOneInput; tests/fuzz/<name>/ is its seed corpus and tests/data/bad/fuzz_<name>_*
+# the findings kept as regression inputs.
+#  - every build: fuzz_replay_<name> runs each seed and finding once (CTest fuzz-replay:<name>,
+#    label unit);
+#  - -DDEMBREAK_FUZZ=ON (clang): fuzz_<name> is a libFuzzer binary, and CTest fuzz:<name> (label
+#    fuzz) fuzzes 2,000 inputs from the seeds. Long runs: scripts in docs/testing.md.
+set(harnesses scene packing assembly impact fragments sizes psd master_curve)
+set(harness_libs_scene dembreak::core)
+set(harness_libs_packing dembreak::bond dembreak::io)
+set(harness_libs_assembly dembreak::sim)
+set(harness_libs_impact dembreak::analysis)
+set(harness_libs_fragments dembreak::analysis)
+set(harness_libs_sizes dembreak::analysis)
+set(harness_libs_psd dembreak::fit)
+set(harness_libs_master_curve dembreak::fit)
+foreach(h ${harnesses})
+  file(GLOB findings CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/data/bad/fuzz_${h}_*)
+  list(FILTER findings EXCLUDE REGEX "\\.expect$")
+  set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/${h})
+
+  add_executable(fuzz_replay_${h} fuzz_${h}.cpp replay_main.cpp)
+  target_link_libraries(fuzz_replay_${h} PRIVATE ${harness_libs_${h}})
+  target_compile_definitions(fuzz_replay_${h} PRIVATE DEMBREAK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  set_target_properties(fuzz_replay_${h} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  add_test(NAME fuzz-replay:${h} COMMAND fuzz_replay_${h} ${corpus} ${findings})
+  set_tests_properties(fuzz-replay:${h} PROPERTIES LABELS unit ENVIRONMENT "HDF5_USE_FILE_LOCKING=FALSE")
+
+  if(DEMBREAK_FUZZ)
+    add_executable(fuzz_${h} fuzz_${h}.cpp)
+    target_link_libraries(fuzz_${h} PRIVATE ${harness_libs_${h}})
+    target_compile_definitions(fuzz_${h} PRIVATE DEMBREAK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    target_link_options(fuzz_${h} PRIVATE -fsanitize=fuzzer)
+    set_target_properties(fuzz_${h} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
+    set(work ${CMAKE_BINARY_DIR}/fuzz/work_${h})
+    file(MAKE_DIRECTORY ${work}/corpus)
+    # New inputs go to the build tree's corpus folder; the seeds are read only.
+    add_test(NAME fuzz:${h} COMMAND fuzz_${h} -runs=2000 -seed=1 -timeout=20 -rss_limit_mb=2048
+                                    -artifact_prefix=${work}/ ${work}/corpus ${corpus})
+    set_tests_properties(fuzz:${h} PROPERTIES LABELS fuzz TIMEOUT 300)
+  endif()
+endforeach()

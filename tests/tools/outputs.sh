@@ -1,6 +1,6 @@
 #!/bin/bash
-# Every tool checks that it can write its outputs before it starts the work (docs/tools/README.md,
-# "Outputs"): a missing output folder, a folder that is a file, an output that is a folder, a
+# Every tool checks that it can write its outputs before it starts the work (docs/testing.md,
+# "Atomic outputs and failing early"): a missing output folder, a folder that is a file, an output that is a folder, a
 # read-only folder, simulate's snapshot folder and fit-master-curve's --plot files fail at once
 # with exit 2 and a message naming the path, and leave nothing behind. simulate is asked for a
 # run of 1 s simulated time (hours of work): it must fail within the timeout all the same.

@@ -84,8 +84,8 @@ int main(int argc, char** argv) {
     if (assembly.seed) provenance.parameters["seed"] = *assembly.seed;  // the packing's, not the scene's
     provenance.parameters["threads"] = setup.threads;
     provenance.parameters["neighbor_skin"] = setup.neighbor_skin;
+    if (snapshots) snapshots->finish();  // before impact.h5: make keys on impact.h5 alone
     write_impact(tool.output(), engine, setup, provenance);
-    if (snapshots) snapshots->finish();
     const double seconds = cli::seconds_since(start);
     const auto m = static_cast<double>(engine.bond_pairs().size() / 2);
     char text[512];

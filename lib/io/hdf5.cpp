@@ -39,9 +39,15 @@ H5Reader::H5Reader(const std::string& path) : path_(path) {
   if (H5Fis_hdf5(path.c_str()) <= 0) throw InputError(path + ": not an HDF5 file");
   file_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (file_ < 0) throw InputError(path + ": cannot open HDF5 file");
-  if (auto v = attr_int("format_version"); v && *v > hdf5_format_version)
-    throw InputError(path + ": format_version " + std::to_string(*v) + " is newer than this dembreak reads (" +
-                     std::to_string(hdf5_format_version) + ")");
+  try {  // the destructor does not run when the constructor throws: close the file here
+    if (auto v = attr_int("format_version"); v && *v > hdf5_format_version)
+      throw InputError(path + ": format_version " + std::to_string(*v) + " is newer than this dembreak reads (" +
+                       std::to_string(hdf5_format_version) + ")");
+  } catch (...) {
+    H5Fclose(file_);
+    file_ = -1;
+    throw;
+  }
 }
 
 H5Reader::~H5Reader() {

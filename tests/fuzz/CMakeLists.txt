@@ -4,7 +4,7 @@
 #  - every build: fuzz_replay_<name> runs each seed and finding once (CTest fuzz-replay:<name>,
 #    label unit);
 #  - -DDEMBREAK_FUZZ=ON (clang): fuzz_<name> is a libFuzzer binary, and CTest fuzz:<name> (label
-#    fuzz) fuzzes 2,000 inputs from the seeds. Long runs: scripts in docs/testing.md.
+#    fuzz) fuzzes it for 15 s from the seeds (smoke.sh). Long runs: scripts/fuzz-run.
 set(harnesses scene packing assembly impact fragments sizes psd master_curve)
 set(harness_libs_scene dembreak::core)
 set(harness_libs_packing dembreak::bond dembreak::io)
@@ -32,11 +32,9 @@ foreach(h ${harnesses})
     target_compile_definitions(fuzz_${h} PRIVATE DEMBREAK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     target_link_options(fuzz_${h} PRIVATE -fsanitize=fuzzer)
     set_target_properties(fuzz_${h} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
-    set(work ${CMAKE_BINARY_DIR}/fuzz/work_${h})
-    file(MAKE_DIRECTORY ${work}/corpus)
-    # New inputs go to the build tree's corpus folder; the seeds are read only.
-    add_test(NAME fuzz:${h} COMMAND fuzz_${h} -runs=2000 -seed=1 -timeout=20 -rss_limit_mb=2048
-                                    -artifact_prefix=${work}/ ${work}/corpus ${corpus})
+    # 15 s of fuzzing from the seeds; findings inside libhdf5 are reported, not failed (smoke.sh).
+    add_test(NAME fuzz:${h} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/smoke.sh $<TARGET_FILE:fuzz_${h}> ${corpus}
+                                    ${CMAKE_BINARY_DIR}/fuzz/smoke_${h} 15)
     set_tests_properties(fuzz:${h} PROPERTIES LABELS fuzz TIMEOUT 300)
   endif()
 endforeach()

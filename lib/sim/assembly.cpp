@@ -93,6 +93,14 @@ Assembly read_assembly(const std::string& path, const Scene& scene, double max_o
   // Overlaps: bonded and unbonded pairs alike (DESIGN §4: pack keeps them below 1 % of r_min).
   const double r_min = *std::min_element(a.radius.begin(), a.radius.end());
   const double r_max = *std::max_element(a.radius.begin(), a.radius.end());
+  // The cell grid of the overlap check (and of the run) numbers cells by 64-bit keys: a body
+  // spanning more than 10^5 diameters per axis is not one body, and would overflow them.
+  Vec3 lo = a.position[0], hi = a.position[0];
+  for (const auto& x : a.position) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
+  const double span = (hi - lo).maxCoeff();
+  if (span > 1e5 * 2 * r_max)
+    throw InputError(path + ": dataset /particles/position: the spheres span " + num(span) + " m, more than 10^5 " +
+                     "diameters (" + num(2 * r_max) + " m): not one body");
   CellList cells;
   cells.build(a.position, 2 * r_max);
   cells.for_each_candidate(a.position, [&](std::uint32_t i, std::uint32_t j) {

@@ -32,6 +32,19 @@ while IFS=$'\t' read -r name tool args message; do
   [ -z "$(ls -A "$WORK/out")" ] || fail "$name: left $(ls -A "$WORK/out")"
 done <"$BAD/manifest.tsv"
 
+# Fuzz findings in dembreak's readers (tests/data/bad/fuzz_<harness>_*, message in .expect).
+for f in "$BAD"/fuzz_assembly_*; do
+  case "$f" in *.expect) continue ;; esac
+  ran=$((ran + 1))
+  rm -rf "$WORK/out" && mkdir -p "$WORK/out"
+  timeout 60 "$BIN/simulate" "$SRC/data/scenes/tiny.json" "$f" --velocity 10 --angle 90 --end-time 1e-6 --threads 1 \
+    -o "$WORK/out/result" >"$WORK/stdout" 2>"$WORK/stderr"
+  rc=$?
+  [ "$rc" = 2 ] || fail "$(basename "$f"): simulate exit $rc, expected 2: $(head -c 300 "$WORK/stderr")"
+  grep -qF -- "$(cat "$f.expect")" "$WORK/stderr" || fail "$(basename "$f"): stderr lacks '$(cat "$f.expect")': $(head -c 300 "$WORK/stderr")"
+  [ -z "$(ls -A "$WORK/out")" ] || fail "$(basename "$f"): left $(ls -A "$WORK/out")"
+done
+
 [ "$ran" -ge 60 ] || fail "only $ran cases in the corpus"
 echo "bad_corpus: $ran cases, $fails failures"
 [ "$fails" = 0 ]

@@ -87,10 +87,11 @@ SimulateReport run_simulate(const Scene& scene, const SimulateRequest& request) 
         return false;
       });
   auto provenance = make_provenance("simulate", request.command_line, &scene);
+  if (assembly.seed) provenance.parameters["seed"] = *assembly.seed;  // the packing's, not the scene's
   provenance.parameters["threads"] = setup.threads;
   provenance.parameters["neighbor_skin"] = setup.neighbor_skin;
+  if (snapshots) snapshots->finish();  // before impact.h5: make keys on impact.h5 alone
   write_impact(request.output, engine, setup, provenance, terms);
-  if (snapshots) snapshots->finish();
   // The case is done: its checkpoint would only resume a finished run.
   if (!request.checkpoint.empty()) std::filesystem::remove(request.checkpoint);
 

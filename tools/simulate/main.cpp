@@ -61,6 +61,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--restart", request.restart, "Resume from this checkpoint FILE (of the same scene, assembly, "
                                                "velocity and angle); results equal an uninterrupted run bit for bit");
+  tool.also_creates_folder([&] {  // SnapshotWriter's <stem>_snapshots/, checked before the run
+    const std::filesystem::path out(tool.output());
+    return setup.snapshots > 0 ? (out.parent_path() / (out.stem().string() + "_snapshots")).string() : std::string();
+  });
 
   return tool.run(argc, argv, [&] {
     const auto start = std::chrono::steady_clock::now();

@@ -1,7 +1,8 @@
 cmake_minimum_required(VERSION 3.25)
 project(dembreak VERSION 0.1.0 LANGUAGES C CXX)
 
-# One build for the library, the tools, the tests and the benchmarks (DESIGN §1).
+# One build for the library, the tools, the tests and the benchmarks (docs/architecture.md,
+# "Components").
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)

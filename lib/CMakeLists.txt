@@ -1,4 +1,5 @@
-# The dembreak library: one static library per component (DESIGN §1), composed into the
+# The dembreak library: one static library per component (docs/architecture.md, "Components"),
+# composed into the
 # interface target dembreak::dembreak that the tools and tests link.
 function(dembreak_component name)
   cmake_parse_arguments(C "" "" "SOURCES;DEPS" ${ARGN})
@@ -8,7 +9,7 @@ function(dembreak_component name)
   add_library(dembreak::${name} ALIAS dembreak_${name})
 endfunction()
 
-foreach(component core io cli pack bond physics sim analysis fit)
+foreach(component core io cli geometry pack bond physics sim analysis fit)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
     add_subdirectory(${component})
     list(APPEND DEMBREAK_COMPONENTS dembreak::${component})

@@ -14,6 +14,11 @@ function(dembreak_gtest_folder folder)
     if(prefix)
       string(REGEX REPLACE "^slow_|_$" "" component ${prefix})
       set(components dembreak::${component})
+      # pack and bond are separate components (pack must not depend on bond), but their tests bond
+      # real packings, so both link the two.
+      if(component STREQUAL "pack" OR component STREQUAL "bond")
+        set(components dembreak::pack dembreak::bond)
+      endif()
     else()
       set(components dembreak::sim)
     endif()
@@ -35,6 +40,7 @@ dembreak_gtest_folder(verification)
 
 # CLI tests from the outside (tests/tools/*.sh): input, expected output, stderr and exit status.
 file(GLOB tool_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/*.sh)
+list(FILTER tool_tests EXCLUDE REGEX "/lib\\.sh$")  # the helpers the scripts source
 foreach(script ${tool_tests})
   get_filename_component(stem ${script} NAME_WE)
   add_test(NAME tools:${stem} COMMAND bash ${script} ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
@@ -47,3 +53,10 @@ foreach(script ${e2e_tests})
   add_test(NAME e2e:${stem} COMMAND bash ${script} ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
   set_tests_properties(e2e:${stem} PROPERTIES LABELS e2e TIMEOUT 1200)
 endforeach()
+
+# The include graph of lib/ against the component table of docs/architecture.md ("Components"),
+# and the check itself on a skeleton with one forbidden edge.
+add_test(NAME architecture:include-graph COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/include-graph ${PROJECT_SOURCE_DIR})
+add_test(NAME architecture:include-graph-self-test
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/include-graph --self-test ${PROJECT_SOURCE_DIR})
+set_tests_properties(architecture:include-graph architecture:include-graph-self-test PROPERTIES LABELS architecture)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Seconds to pack the paper-size scenes on one core (issue 2: `paper` ≤ 60 s). Not a test.
+# Seconds to pack the paper-size scenes on one core (aim: `paper` ≤ 60 s). Not a test.
 # Usage: bench/pack/run.sh [BIN_DIR] [SEEDS...]   (default: build/bin, seed 1)
 # Prints one line per scene and seed: wall and CPU seconds, and pack's own summary.
 set -eu

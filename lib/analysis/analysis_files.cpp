@@ -6,6 +6,7 @@
 #include "core/errors.hpp"
 #include "core/format.hpp"
 #include "core/sha256.hpp"
+#include "core/validate.hpp"
 
 namespace dembreak {
 namespace {
@@ -23,17 +24,8 @@ void require(const H5Reader& in, const std::string& dataset, const std::string& 
   if (!in.has(dataset)) throw InputError(where(in, dataset) + ": missing (" + why + ")");
 }
 
-void check_positive(const H5Reader& in, const std::string& dataset, const std::vector<double>& v) {
-  for (std::size_t i = 0; i < v.size(); ++i)
-    if (!std::isfinite(v[i]) || !(v[i] > 0))
-      throw InputError(where(in, dataset) + ": entry " + std::to_string(i) + " must be finite and > 0, got " + num(v[i]));
-}
-
-void check_finite(const H5Reader& in, const std::string& dataset, const Vec3Array& v) {
-  for (std::size_t i = 0; i < v.size(); ++i)
-    if (!v[i].allFinite())
-      throw InputError(where(in, dataset) + ": row " + std::to_string(i) + " must be finite, got (" + num(v[i].x()) +
-                       ", " + num(v[i].y()) + ", " + num(v[i].z()) + ")");
+DatasetRef ref(const H5Reader& in, const std::string& dataset, std::string item = "") {
+  return {in.path(), dataset, std::move(item)};
 }
 
 double require_attr(const H5Reader& in, const std::string& name) {
@@ -65,11 +57,11 @@ ImpactState read_impact_state(const H5Reader& in) {
   s.path = in.path();
   s.position = in.read_vec3("/particles/position");
   const auto n = static_cast<std::int64_t>(s.position.size());
-  check_finite(in, "/particles/position", s.position);
+  require_finite(ref(in, "/particles/position"), s.position);
   s.radius = in.read_f64("/particles/radius", n);
-  check_positive(in, "/particles/radius", s.radius);
+  require_positive(ref(in, "/particles/radius"), s.radius);
   s.mass = in.read_f64("/particles/mass", n);
-  check_positive(in, "/particles/mass", s.mass);
+  require_positive(ref(in, "/particles/mass"), s.mass);
 
   const std::string bond_state = "an impact file needs the bond state written by simulate";
   require(in, "/bonds/particles", bond_state);
@@ -77,23 +69,9 @@ ImpactState read_impact_state(const H5Reader& in) {
   s.pairs = in.read_int("/bonds/particles", -1, 2);
   const auto m = static_cast<std::int64_t>(s.pairs.size() / 2);
   const auto flags = in.read_int("/bonds/intact", m);
-  s.intact.resize(flags.size());
-  for (std::size_t k = 0; k < flags.size(); ++k) {
-    if (flags[k] != 0 && flags[k] != 1)
-      throw InputError(where(in, "/bonds/intact") + ": entry " + std::to_string(k) + " must be 0 or 1, got " +
-                       std::to_string(flags[k]));
-    s.intact[k] = static_cast<std::uint8_t>(flags[k]);
-  }
-  for (std::size_t k = 0; k < s.pairs.size() / 2; ++k) {
-    const auto a = s.pairs[2 * k], b = s.pairs[2 * k + 1];
-    for (auto i : {a, b})
-      if (i < 0 || i >= n)
-        throw InputError(where(in, "/bonds/particles") + ": bond " + std::to_string(k) + ": particle index out of range [0, " +
-                         std::to_string(n) + "), got " + std::to_string(i));
-    if (a == b)
-      throw InputError(where(in, "/bonds/particles") + ": bond " + std::to_string(k) + " joins particle " +
-                       std::to_string(a) + " to itself");
-  }
+  require_in_range(ref(in, "/bonds/intact"), flags, 0, 1, "0 or 1");
+  s.intact.assign(flags.begin(), flags.end());
+  require_pairs(ref(in, "/bonds/particles", "bond"), s.pairs, n, "particle");
 
   std::string buf;
   const std::uint64_t counts[2] = {static_cast<std::uint64_t>(n), static_cast<std::uint64_t>(m)};
@@ -110,21 +88,15 @@ ImpactState read_impact_state(const H5Reader& in) {
 Vec3Array read_initial_position(const H5Reader& in, std::size_t n) {
   require(in, "/initial/position", "l0 is the size of the intact body at t = 0, written by simulate");
   auto x = in.read_vec3("/initial/position", static_cast<std::int64_t>(n));
-  check_finite(in, "/initial/position", x);
+  require_finite(ref(in, "/initial/position"), x);
   return x;
 }
 
 std::vector<std::int8_t> read_failure_mode(const H5Reader& in, std::size_t m) {
   require(in, "/bonds/failure_mode", "the bond counts by failure mode need it");
   const auto v = in.read_int("/bonds/failure_mode", static_cast<std::int64_t>(m));
-  std::vector<std::int8_t> out(v.size());
-  for (std::size_t k = 0; k < v.size(); ++k) {
-    if (v[k] < 0 || v[k] > 3)
-      throw InputError(where(in, "/bonds/failure_mode") + ": entry " + std::to_string(k) +
-                       " must be 0 intact, 1 tension, 2 compression or 3 shear, got " + std::to_string(v[k]));
-    out[k] = static_cast<std::int8_t>(v[k]);
-  }
-  return out;
+  require_in_range(ref(in, "/bonds/failure_mode"), v, 0, 3, "0 intact, 1 tension, 2 compression or 3 shear");
+  return std::vector<std::int8_t>(v.begin(), v.end());
 }
 
 ImpactCase read_impact_case(const H5Reader& in) {
@@ -147,7 +119,7 @@ nlohmann::json analysis_scene(const H5Reader& in, const std::vector<std::string>
   }
   for (const auto& o : overrides) {
     if (o.rfind("analysis.", 0) != 0 && o.rfind("master_curve.", 0) != 0)
-      throw InputError("--set " + o + ": only analysis.* and master_curve.* keys shape the analysis");
+      throw InputError("override " + o + ": only analysis.* and master_curve.* keys shape the analysis");
     apply_override(scene, o);
   }
   return scene;
@@ -172,13 +144,12 @@ FragmentsData read_fragments(const H5Reader& in, const ImpactState& impact) {
   f.mass = in.read_f64("/fragments/mass");
   const auto count = static_cast<std::int64_t>(f.mass.size());
   f.particle_count = in.read_int("/fragments/particle_count", count);
+  require_in_range(ref(in, "/particles/fragment"), f.fragment, 0, count - 1,
+                   "a fragment id in [0, " + std::to_string(count) + ")");
   std::vector<double> mass(f.mass.size(), 0.0);
   std::vector<std::int64_t> members(f.mass.size(), 0);
   for (std::size_t i = 0; i < f.fragment.size(); ++i) {
     const auto id = f.fragment[i];
-    if (id < 0 || id >= count)
-      throw InputError(where(in, "/particles/fragment") + ": entry " + std::to_string(i) + " must be in [0, " +
-                       std::to_string(count) + "), got " + std::to_string(id));
     mass[static_cast<std::size_t>(id)] += impact.mass[i];
     members[static_cast<std::size_t>(id)] += 1;
   }
@@ -206,7 +177,7 @@ SizesData read_sizes(const H5Reader& in, const FragmentsData& fragments, const I
   s.semi_axes = in.read_vec3("/sizes/semi_axes", count);
   s.d1 = in.read_f64("/sizes/D1", count);
   s.d2 = in.read_f64("/sizes/D2", count);
-  check_positive(in, "/sizes/D2", s.d2);
+  require_positive(ref(in, "/sizes/D2"), s.d2);
   s.mass = in.read_f64("/sizes/mass", count);
   check_masses(in, "/sizes/mass", s.mass, fragments.mass, fragments.path);
   s.alpha = require_attr(in, "alpha");

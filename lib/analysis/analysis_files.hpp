@@ -1,6 +1,6 @@
 #pragma once
-// Readers of the analysis tools' inputs (impact.h5, fragments.h5, sizes.h5; DESIGN §2) with the
-// validation and cross-file consistency checks they share. Every error is an InputError naming
+// Readers of the analysis tools' inputs (impact.h5, fragments.h5, sizes.h5; docs/file-formats.md)
+// with the validation and cross-file consistency checks they share. Every error is an InputError naming
 // the file, the dataset or attribute, and the offending value.
 #include <cstdint>
 #include <optional>

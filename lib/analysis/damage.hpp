@@ -1,5 +1,5 @@
 #pragma once
-// Damage ratio (paper Eq. 17, DESIGN §4) and bond counts by failure mode.
+// Damage ratio (paper Eq. 17, docs/physics.md) and bond counts by failure mode.
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -15,7 +15,7 @@ std::vector<double> particle_damage_ratio(std::size_t n, std::span<const std::in
 /// The assembly's D_r = broken / initial bonds (the paper's average, §4.2.1); NaN with no bonds.
 double global_damage_ratio(std::span<const std::uint8_t> intact);
 
-/// Failure modes of /bonds/failure_mode (DESIGN §2).
+/// Failure modes of /bonds/failure_mode (docs/file-formats.md).
 enum class FailureMode : std::int8_t { intact = 0, tension = 1, compression = 2, shear = 3 };
 
 struct BondCounts {

@@ -1,5 +1,5 @@
 #pragma once
-// The equivalent ellipsoid of a fragment (DESIGN §4) and its sieve sizes D1, D2 (paper Eq. 18).
+// The equivalent ellipsoid of a fragment (docs/physics.md, "Analysis") and its sieve sizes D1, D2 (paper Eq. 18).
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -15,7 +15,7 @@ struct Ellipsoid {
   Mat3 axes = Mat3::Identity();   // column k: unit direction of semi_axes[k]
 };
 
-/// Values of /sizes/method (DESIGN §2).
+/// Values of /sizes/method (docs/file-formats.md).
 enum class FitMethod : std::uint8_t { moments = 0, surface = 1 };
 /// Why a fragment asked for `surface` got `moments` (/sizes/fallback, docs/file-formats.md).
 enum class Fallback : std::uint8_t {
@@ -27,7 +27,7 @@ enum class Fallback : std::uint8_t {
 std::string to_string(Fallback why);
 FitMethod parse_fit_method(const std::string& name, const std::string& origin);
 
-/// Below this many particles the surface fit falls back to moments (DESIGN §4).
+/// Below this many particles the surface fit falls back to moments (docs/physics.md, "Analysis").
 inline constexpr std::size_t surface_min_particles = 10;
 /// Number of directions of the support points of the surface fit.
 inline constexpr std::size_t surface_directions = 400;
@@ -59,7 +59,7 @@ struct FragmentFit {
   Fallback fallback = Fallback::none;     // why `surface` was not used, when it was asked for
 };
 
-/// The fragment's ellipsoid by `requested`, falling back from surface to moments as DESIGN §4 says.
+/// The fragment's ellipsoid by `requested`, falling back from surface to moments as docs/physics.md says.
 FragmentFit fit_fragment(const Vec3Array& position, std::span<const double> radius, std::span<const double> mass,
                          std::span<const std::int64_t> members, FitMethod requested);
 

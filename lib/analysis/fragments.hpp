@@ -1,6 +1,6 @@
 #pragma once
 // Fragments = connected components of the graph of particles joined by intact bonds, found by
-// breadth-first search as in the paper (§4.2.2, Fig. 14), with Boost.Graph (DESIGN §4).
+// breadth-first search as in the paper (§4.2.2, Fig. 14), with Boost.Graph (docs/physics.md, "Analysis").
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -25,7 +25,7 @@ struct Fragments {
 std::vector<std::int64_t> intact_components(std::size_t n, std::span<const std::int64_t> pairs,
                                             std::span<const std::uint8_t> intact);
 
-/// Fragments numbered by decreasing mass, ties by lowest particle index (DESIGN §2, §4).
+/// Fragments numbered by decreasing mass, ties by lowest particle index (docs/file-formats.md, docs/physics.md).
 Fragments label_fragments(const Vec3Array& position, std::span<const double> mass,
                           std::span<const std::int64_t> pairs, std::span<const std::uint8_t> intact);
 

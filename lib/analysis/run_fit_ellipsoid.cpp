@@ -17,14 +17,19 @@ FitReport run_fit_ellipsoid(const FitRequest& rq) {
   const auto fragments = read_fragments(fragments_in, impact);
   const auto initial = read_initial_position(impact_in, impact.particle_count());
 
-  // Scene values from the impact file, then --set, then the tool's own options (DESIGN §2).
+  // Scene values from the impact file, then the overrides, then the tool's own options
+  // (docs/tools/fit-ellipsoid.md).
   auto params = parse_analysis(analysis_scene(impact_in, rq.overrides), rq.impact + ": attribute scene");
   if (rq.alpha) {
-    if (!(*rq.alpha > 0 && *rq.alpha <= 1)) throw InputError("--alpha: must be in (0, 1], got " + num(*rq.alpha));
+    if (!(*rq.alpha > 0 && *rq.alpha <= 1)) throw ParameterError("alpha", "must be in (0, 1], got " + num(*rq.alpha));
     params.alpha = *rq.alpha;
   }
-  if (rq.method) params.ellipsoid_method = *rq.method;
-  const auto method = parse_fit_method(params.ellipsoid_method, "--method");
+  if (rq.method) {
+    if (*rq.method != "moments" && *rq.method != "surface")
+      throw ParameterError("method", "must be moments or surface, got " + *rq.method);
+    params.ellipsoid_method = *rq.method;
+  }
+  const auto method = parse_fit_method(params.ellipsoid_method, rq.impact + ": attribute scene: analysis.ellipsoid_method");
 
   FitReport r;
   r.alpha = params.alpha;
@@ -51,7 +56,7 @@ FitReport run_fit_ellipsoid(const FitRequest& rq) {
   }
   r.fragments = count;
 
-  // l0: D2 of the whole intact body at t = 0 by the same method (DESIGN §4).
+  // l0: D2 of the whole intact body at t = 0 by the same method (docs/physics.md).
   std::vector<std::int64_t> all(impact.particle_count());
   std::iota(all.begin(), all.end(), 0);
   const auto body = fit_fragment(initial, impact.radius, impact.mass, all, method);

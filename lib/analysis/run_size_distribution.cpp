@@ -32,7 +32,7 @@ nlohmann::json run_size_distribution(const PsdRequest& rq) {
   const auto master = parse_master_curve(scene, rq.impact + ": attribute scene");
   if (rq.debris_cut) {
     if (!(*rq.debris_cut > 0) || !std::isfinite(*rq.debris_cut))
-      throw InputError("--debris-cut: must be > 0, got " + num(*rq.debris_cut));
+      throw ParameterError("debris_cut", "must be > 0, got " + num(*rq.debris_cut));
     params.debris_cut = *rq.debris_cut;
   }
 

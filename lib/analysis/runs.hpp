@@ -1,8 +1,8 @@
 #pragma once
 // The three analysis tools as library calls (the mains only parse the CLI and print the summary):
-// read and check the inputs, compute, write the outputs atomically (DESIGN §2).
+// read and check the inputs, compute, write the outputs atomically (docs/architecture.md,
+// "Data path of each tool").
 #include <cstdint>
-#include <cstdio>
 #include <optional>
 #include <string>
 #include <vector>
@@ -10,13 +10,6 @@
 #include <nlohmann/json.hpp>
 
 namespace dembreak {
-
-/// `digits` significant digits, for summary lines ("0.333").
-inline std::string sig(double x, int digits = 3) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, x);
-  return buf;
-}
 
 struct LabelReport {
   std::size_t particles = 0, bonds = 0, intact_bonds = 0, fragments = 0, singletons = 0;
@@ -46,7 +39,7 @@ struct PsdRequest {
   std::optional<double> debris_cut;  // --debris-cut, overrides analysis.debris_cut
   std::vector<std::string> overrides;
 };
-/// size-distribution: the psd.json document (DESIGN §2, docs/psd.schema.json), written to
+/// size-distribution: the psd.json document (docs/file-formats.md, docs/psd.schema.json), written to
 /// request.output and returned.
 nlohmann::json run_size_distribution(const PsdRequest& request);
 

@@ -1,5 +1,5 @@
 #pragma once
-// Fragment size distribution and breakage ratio (paper §4.2.2, Figs 17–18; DESIGN §4).
+// Fragment size distribution and breakage ratio (paper §4.2.2, Figs 17–18; docs/physics.md, "Analysis").
 #include <array>
 #include <span>
 #include <vector>
@@ -20,7 +20,7 @@ std::vector<SizePoint> cumulative_undersize(std::span<const double> size_ratio, 
 double breakage_ratio(std::span<const double> size_ratio, std::span<const double> mass, double initial_mass,
                       double cut);
 
-/// The cuts of psd.json's `breakage_ratio_at_cut` (DESIGN §4).
+/// The cuts of psd.json's `breakage_ratio_at_cut` (docs/file-formats.md).
 inline constexpr std::array<double, 6> standard_debris_cuts{0.05, 0.1, 0.2, 0.3, 0.5, 0.8};
 
 }  // namespace dembreak

@@ -1,3 +1,3 @@
 dembreak_component(bond
-  SOURCES bond.cpp
-  DEPS dembreak::core)
+  SOURCES bond.cpp run_bond.cpp
+  DEPS dembreak::core dembreak::io dembreak::geometry)

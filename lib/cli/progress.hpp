@@ -6,7 +6,7 @@
 
 namespace dembreak::cli {
 
-/// Progress on stderr (DESIGN §2): a live line with percentage and ETA on a terminal, a plain
+/// Progress on stderr (docs/architecture.md, "Conventions"): a live line with percentage and ETA on a terminal, a plain
 /// line every `plain_interval` seconds otherwise. Silent for runs shorter than `delay` seconds.
 class StderrProgress {
  public:

@@ -42,6 +42,22 @@ void Tool::add_output_option(std::string what) {
 
 Scene Tool::load_scene() const { return dembreak::load_scene(scene_path_, overrides_); }
 
+void Tool::name_parameter(const std::string& parameter, const std::string& option) {
+  parameter_options_.emplace_back(parameter, option);
+}
+
+std::string Tool::describe(const std::exception& e) const {
+  const auto* p = dynamic_cast<const ParameterInfo*>(&e);
+  if (!p) return e.what();
+  for (const auto& [parameter, option] : parameter_options_)
+    if (parameter == p->parameter) return option + ": " + p->message;
+  std::string option = "--" + p->parameter;
+  for (char& c : option)
+    if (c == '_') c = '-';
+  if (app_.get_option_no_throw(option)) return option + ": " + p->message;
+  return e.what();
+}
+
 int Tool::run(int argc, char** argv, const std::function<void()>& body) {
   for (int i = 0; i < argc; ++i) {
     if (i) command_line_ += ' ';
@@ -65,10 +81,10 @@ int Tool::run(int argc, char** argv, const std::function<void()>& body) {
     body();
     return 0;
   } catch (const InputError& e) {
-    std::cerr << name_ << ": error: " << e.what() << "\n";
+    std::cerr << name_ << ": error: " << describe(e) << "\n";
     return 2;
   } catch (const RunError& e) {
-    std::cerr << name_ << ": error: " << e.what() << "\n";
+    std::cerr << name_ << ": error: " << describe(e) << "\n";
     return 1;
   } catch (const std::exception& e) {
     std::cerr << name_ << ": error: " << e.what() << "\n";

@@ -1,7 +1,8 @@
 #pragma once
-// What every tool main shares (DESIGN §2, STYLE 5–6): CLI11 parsing with --help, --version and
-// --debug, the scene options (--set), and one top-level catch that prints
-// `<tool>: error: <message>` and maps InputError → 2, RunError and anything else → 1.
+// What every tool main shares (docs/architecture.md, "Conventions"): CLI11 parsing with --help,
+// --version and --debug, the scene options (--set), and one top-level catch that prints
+// `<tool>: error: <message>` and maps InputError → 2, RunError and anything else → 1. An error
+// about a library parameter (core/errors.hpp: ParameterInfo) is shown under the option that set it.
 #include <chrono>
 #include <functional>
 #include <string>
@@ -34,6 +35,12 @@ class Tool {
   const std::string& output() const { return output_; }
   const std::string& command_line() const { return command_line_; }
 
+  /// Names the option that sets the library parameter `parameter` when it is not the parameter's
+  /// own name in kebab case (fixed_psi → --fix-psi; debris_cut → --debris-cut needs no call).
+  void name_parameter(const std::string& parameter, const std::string& option);
+  /// The text of `e` as the user should read it: a ParameterInfo error as `<option>: <message>`.
+  std::string describe(const std::exception& e) const;
+
   /// Parses argv and runs `body`; returns the exit code. Exit codes are listed in --help.
   int run(int argc, char** argv, const std::function<void()>& body);
 
@@ -45,6 +52,7 @@ class Tool {
   std::string output_;
   std::string command_line_;
   bool debug_ = false;
+  std::vector<std::pair<std::string, std::string>> parameter_options_;
 };
 
 /// Prints the one-line success summary on stdout (`pack: 25,936 spheres, …`).

@@ -35,4 +35,16 @@ std::string format_number(const char* format, double x) {
   return buf;
 }
 
+namespace {
+std::string with_precision(const char* format, int digits, double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, digits, x);
+  return buf;
+}
+}  // namespace
+
+std::string sig(double x, int digits) { return with_precision("%.*g", digits, x); }
+std::string fixed(double x, int digits) { return with_precision("%.*f", digits, x); }
+std::string scientific(double x, int digits) { return with_precision("%.*e", digits, x); }
+
 }  // namespace dembreak

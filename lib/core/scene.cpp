@@ -228,7 +228,7 @@ MasterCurveParams read_master_curve(ObjectReader r) {
 void apply_override(json& j, const std::string& key_value) {
   const auto eq = key_value.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw InputError("--set " + key_value + ": expected KEY=VALUE (e.g. numerics.time_step_factor=0.1)");
+    throw InputError("override " + key_value + ": expected KEY=VALUE (e.g. numerics.time_step_factor=0.1)");
   const std::string key = key_value.substr(0, eq);
   const std::string text = key_value.substr(eq + 1);
   json value;
@@ -242,14 +242,14 @@ void apply_override(json& j, const std::string& key_value) {
   std::string part, walked;
   std::vector<std::string> parts;
   while (std::getline(ss, part, '.')) {
-    if (part.empty()) throw InputError("--set " + key_value + ": empty component in key '" + key + "'");
+    if (part.empty()) throw InputError("override " + key_value + ": empty component in key '" + key + "'");
     parts.push_back(part);
   }
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
     walked += (walked.empty() ? "" : ".") + parts[i];
     json& next = (*node)[parts[i]];
     if (next.is_null()) next = json::object();
-    if (!next.is_object()) throw InputError("--set " + key_value + ": " + walked + " is not an object");
+    if (!next.is_object()) throw InputError("override " + key_value + ": " + walked + " is not an object");
     node = &next;
   }
   (*node)[parts.back()] = value;
@@ -362,7 +362,7 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
       throw InputError(path + ": " + e.what());
     }
   }
-  Scene s = parse_scene(j, overrides.empty() ? path : path + " (with --set)");
+  Scene s = parse_scene(j, overrides.empty() ? path : path + " (with overrides)");
   s.source = path;
   s.sha256 = sha256_hex(bytes);
   s.overrides = overrides;

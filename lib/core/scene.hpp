@@ -1,5 +1,5 @@
 #pragma once
-// The scene file (DESIGN §3): assembly, materials (paper Tables 1–3), impact sweep, numerics,
+// The scene file (docs/scene.md): assembly, materials (paper Tables 1–3), impact sweep, numerics,
 // analysis and master-curve settings. One reader validates every key; docs/scene.md lists them.
 #include <cstdint>
 #include <optional>
@@ -49,7 +49,7 @@ struct ContactParams {
   double restitution = 0;      // e
   double static_friction = 0;  // μ_s
   double rolling_friction = 0; // μ_r
-  bool clip_normal_force = false;  // clip F_n at zero (EDEM does not; DESIGN §4)
+  bool clip_normal_force = false;  // clip F_n at zero (EDEM does not; docs/physics.md)
 };
 
 struct ImpactParams {

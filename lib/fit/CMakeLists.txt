@@ -1,4 +1,4 @@
-# The master-curve fit (DESIGN §4): Vogel–Peukert model, equivalent velocity, GSL least squares.
+# The master-curve fit (docs/physics.md, "Master curve"): Vogel–Peukert model, equivalent velocity, GSL least squares.
 # pipelines/plot_master_curve.gp is embedded into the library so that --plot needs no installed
 # script; editing it reconfigures.
 set(plot_script ${PROJECT_SOURCE_DIR}/pipelines/plot_master_curve.gp)

@@ -16,7 +16,7 @@
 namespace dembreak::fit {
 namespace {
 
-// GSL's default error handler aborts the process; library code must not (DESIGN §1).
+// GSL's default error handler aborts the process; library code must not (docs/architecture.md, "Conventions").
 class GslHandlerOff {
  public:
   GslHandlerOff() : previous_(gsl_set_error_handler_off()) {}

@@ -195,7 +195,7 @@ StageFit fit_normal_impacts(std::span<const ImpactCase> normal, double size, dou
     throw RunError("stage 1 (f_Mat, W_min on " + std::to_string(normal.size()) +
                    " normal impacts) did not converge from any of " + std::to_string(w_starts.size()) +
                    " starts (from the default start W_min = " + num(w_start) + " J/kg: " + first->status +
-                   "); raise --max-iterations, or check the breakage ratios of " + file_list(normal));
+                   "); raise the solver's iteration limit, or check the breakage ratios of " + file_list(normal));
   return to_stage({"f_mat", "w_min"}, *best, normal, best_point, w_starts.size());
 }
 
@@ -212,7 +212,7 @@ StageFit fit_psi(std::span<const ImpactCase> oblique, const VogelPeukert& model,
   auto r = solve_least_squares(problem_for(oblique, base, free), start, solver);
   if (!r.converged)
     throw RunError("stage 2 (psi on " + std::to_string(oblique.size()) + " oblique impacts) did not converge from psi = " +
-                   num(start[0]) + ": " + r.status + "; raise --max-iterations, or pass --fix-psi");
+                   num(start[0]) + ": " + r.status + "; raise the solver's iteration limit, or fix psi instead of fitting it");
   r.parameters[0] = std::abs(r.parameters[0]);  // ψ enters as ψ²
   return to_stage({"psi"}, r, oblique, unpack(r.parameters, base, free), 1);
 }
@@ -227,7 +227,7 @@ StageFit fit_joint(std::span<const ImpactCase> cases, const VogelPeukert& start,
   if (!r.converged)
     throw RunError("joint fit (f_Mat, W_min" + std::string(free.psi ? ", psi" : "") + " on " +
                    std::to_string(cases.size()) + " impacts) did not converge from the stage-wise values: " + r.status +
-                   "; raise --max-iterations, or drop --joint");
+                   "; raise the solver's iteration limit, or fit the two stages separately");
   std::vector<std::string> names{"f_mat", "w_min"};
   if (free.psi) {
     names.push_back("psi");
@@ -243,7 +243,7 @@ MasterCurveFit fit_master_curve(std::span<const ImpactCase> cases, const MasterC
   if (!(options.impact_number >= 1 && std::isfinite(options.impact_number)))
     throw InputError("impact number k: must be >= 1, got " + num(options.impact_number));
   if (options.fixed_psi && !(std::isfinite(*options.fixed_psi) && *options.fixed_psi >= 0))
-    throw InputError("--fix-psi: must be a finite number >= 0, got " + num(*options.fixed_psi));
+    throw ParameterError("fixed_psi", "must be a finite number >= 0, got " + num(*options.fixed_psi));
   std::size_t zeros = 0, ones = 0;
   std::vector<ImpactCase> normal, oblique;
   for (const auto& c : cases) {
@@ -270,7 +270,7 @@ MasterCurveFit fit_master_curve(std::span<const ImpactCase> cases, const MasterC
       throw InputError(std::to_string(oblique.size()) + " oblique cases (angle_deg < 90), " +
                        std::to_string(oblique_broken) +
                        " with breakage_ratio > 0: psi needs at least two oblique cases and one that broke; add "
-                       "oblique impacts or pass --fix-psi");
+                       "oblique impacts or fix psi instead of fitting it");
   }
 
   MasterCurveFit out;

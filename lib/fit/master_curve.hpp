@@ -41,7 +41,7 @@ struct StageFit {
 };
 
 /// Stage 1: f_Mat and W_min on normal impacts (x and k given). Starts from W_min = ½v² of the
-/// slowest case with P > 0 and f_Mat from a log-linear fit (DESIGN §4), and also from one point
+/// slowest case with P > 0 and f_Mat from a log-linear fit (docs/physics.md, "Master curve"), and also from one point
 /// inside every gap between lower case energies (the kinks of Eq. 26); keeps the lowest χ².
 /// InputError when the cases cannot determine the parameters, RunError when no start converges.
 StageFit fit_normal_impacts(std::span<const ImpactCase> normal, double size, double impact_number,

@@ -1,5 +1,5 @@
 #pragma once
-// master-curve.json (DESIGN §2; schema in docs/master-curve.schema.json).
+// master-curve.json (docs/file-formats.md; schema in docs/master-curve.schema.json).
 #include <span>
 
 #include <nlohmann/json.hpp>

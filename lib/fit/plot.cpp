@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "core/format.hpp"
 #include "fit/plot_script.hpp"  // generated from pipelines/plot_master_curve.gp
 
 extern char** environ;
@@ -28,12 +29,6 @@ std::string gnuplot_string(const std::string& s) {  // a single-quoted gnuplot s
   std::string out = "'";
   for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
   return out + "'";
-}
-
-std::string fixed(double x, int digits) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, x);
-  return buf;
 }
 
 std::string with_error(double value, double error, int digits) {
@@ -93,7 +88,7 @@ std::string master_curve_plot_script(const MasterCurveFit& fit, std::span<const 
 void run_gnuplot(const std::string& script) {
   namespace fs = std::filesystem;
   std::string dir_template = (fs::temp_directory_path() / "dembreak-plot-XXXXXX").string();
-  if (!::mkdtemp(dir_template.data())) throw RunError("--plot: cannot create a temporary folder: " + std::string(std::strerror(errno)));
+  if (!::mkdtemp(dir_template.data())) throw ParameterRunError("plot", "cannot create a temporary folder: " + std::string(std::strerror(errno)));
   const fs::path dir = dir_template;
   struct Cleanup {
     fs::path dir;
@@ -106,7 +101,7 @@ void run_gnuplot(const std::string& script) {
   {
     std::ofstream f(script_path);
     f << script;
-    if (!f) throw RunError("--plot: cannot write " + script_path);
+    if (!f) throw ParameterRunError("plot", "cannot write " + script_path);
   }
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
@@ -118,18 +113,18 @@ void run_gnuplot(const std::string& script) {
   const int rc = posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv, environ);
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0)
-    throw RunError("--plot: cannot run gnuplot (" + std::string(std::strerror(rc)) +
-                   "): install it (Debian: apt-get install gnuplot-nox) and put it on PATH, or drop --plot");
+    throw ParameterRunError("plot", "cannot run gnuplot (" + std::string(std::strerror(rc)) +
+                   "): install it (Debian: apt-get install gnuplot-nox) and put it on PATH, or ask for no plot");
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) throw RunError("--plot: lost the gnuplot process: " + std::string(std::strerror(errno)));
+    if (errno != EINTR) throw ParameterRunError("plot", "lost the gnuplot process: " + std::string(std::strerror(errno)));
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     std::ifstream log(log_path);
     std::stringstream text;
     text << log.rdbuf();
     std::string msg = text.str();
     if (msg.size() > 600) msg = msg.substr(0, 600) + "…";
-    throw RunError("--plot: gnuplot failed (" +
+    throw ParameterRunError("plot", "gnuplot failed (" +
                    (WIFEXITED(status) ? "exit " + std::to_string(WEXITSTATUS(status)) : std::string("killed")) +
                    "): " + msg);
   }

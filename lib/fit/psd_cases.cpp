@@ -66,10 +66,11 @@ PsdCase case_from_psd(const nlohmann::json& psd, const std::string& file, bool n
 PsdInputs read_psd_files(const std::vector<std::string>& paths, std::optional<double> size_override,
                          std::optional<double> impact_number_override) {
   if (paths.empty()) throw InputError("no psd.json files given: pass one per impact case (normal and oblique)");
-  if (size_override) require(*size_override > 0 && std::isfinite(*size_override), "--size", "x", "must be > 0 (m)", *size_override);
-  if (impact_number_override)
-    require(*impact_number_override >= 1 && std::floor(*impact_number_override) == *impact_number_override, "--impact-number",
-            "k", "must be an integer >= 1", *impact_number_override);
+  if (size_override && !(*size_override > 0 && std::isfinite(*size_override)))
+    throw ParameterError("size", "x: must be > 0 (m), got " + num(*size_override));
+  if (impact_number_override &&
+      !(*impact_number_override >= 1 && std::floor(*impact_number_override) == *impact_number_override))
+    throw ParameterError("impact_number", "k: must be an integer >= 1, got " + num(*impact_number_override));
   PsdInputs in;
   std::string size_from, k_from;
   for (const auto& path : paths) {
@@ -80,7 +81,7 @@ PsdInputs read_psd_files(const std::vector<std::string>& paths, std::optional<do
         in.size = *c.particle_size, size_from = path;
       } else if (!same(in.size, *c.particle_size)) {
         throw InputError(path + ": particle_size: " + num(*c.particle_size) + " m differs from " + num(in.size) +
-                         " m in " + size_from + "; Eq. 26 needs one size x: pass --size X to fit them together");
+                         " m in " + size_from + "; Eq. 26 needs one size x: give one size for all cases to fit them together");
       }
     }
     if (!impact_number_override) {
@@ -88,7 +89,7 @@ PsdInputs read_psd_files(const std::vector<std::string>& paths, std::optional<do
         in.impact_number = *c.impact_number, k_from = path;
       } else if (!same(in.impact_number, *c.impact_number)) {
         throw InputError(path + ": impact_number: " + num(*c.impact_number) + " differs from " + num(in.impact_number) +
-                         " in " + k_from + "; Eq. 26 needs one k: pass --impact-number K to fit them together");
+                         " in " + k_from + "; Eq. 26 needs one k: give one impact number for all cases to fit them together");
       }
     }
   }

@@ -1,5 +1,5 @@
 #pragma once
-// Reading the impact cases of the master curve from psd.json files (DESIGN §2, written by
+// Reading the impact cases of the master curve from psd.json files (docs/file-formats.md, written by
 // `size-distribution`): velocity, angle_deg, particle_size, impact_number, breakage_ratio and,
 // when present and not null, damage_ratio; every other field is ignored.
 #include <optional>

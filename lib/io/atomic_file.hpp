@@ -1,6 +1,6 @@
 #pragma once
 // Outputs are written to a temporary name beside the target and renamed into place only on
-// success (DESIGN §2), so a killed or failed tool never leaves a half-written file that make
+// success (docs/architecture.md, "Conventions"), so a killed or failed tool never leaves a half-written file that make
 // would take as done.
 #include <string>
 

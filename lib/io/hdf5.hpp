@@ -1,5 +1,5 @@
 #pragma once
-// A thin RAII layer over the HDF5 C API for the fixed datasets of DESIGN §2 and
+// A thin RAII layer over the HDF5 C API for the fixed datasets of
 // docs/file-formats.md. Readers name the file and dataset in every error (exit 2); writers go
 // through an AtomicFile.
 #include <hdf5.h>

@@ -1,5 +1,5 @@
 #pragma once
-// Provenance recorded in every output (DESIGN §2): tool, version, git commit, scene name and
+// Provenance recorded in every output (docs/file-formats.md): tool, version, git commit, scene name and
 // SHA-256, seed, command line, and the parameters that shaped the result.
 #include <string>
 

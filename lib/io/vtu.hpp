@@ -1,5 +1,5 @@
 #pragma once
-// VTK XML writers for ParaView (DESIGN §2): an UnstructuredGrid .vtu of spheres as points (one
+// VTK XML writers for ParaView (docs/file-formats.md): an UnstructuredGrid .vtu of spheres as points (one
 // vertex cell each) and bonds as lines, and a .pvd collection (time → file). Arrays are Float64,
 // base64-encoded inline; files are written atomically.
 #include <cstdint>

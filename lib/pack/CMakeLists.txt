@@ -1,4 +1,4 @@
-# pack uses bond's cell list, and the pack tool reports bond's coordination.
+# pack uses geometry's cell grid; it does not depend on bond (docs/architecture.md, "Components").
 dembreak_component(pack
-  SOURCES pack.cpp soft_spheres.cpp
-  DEPS dembreak::core dembreak::bond)
+  SOURCES pack.cpp soft_spheres.cpp run_pack.cpp
+  DEPS dembreak::core dembreak::io dembreak::geometry)

@@ -2,12 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <numeric>
 
 #include "core/errors.hpp"
 #include "core/format.hpp"
-#include "bond/cell_grid.hpp"
+#include "geometry/cell_grid.hpp"
 #include "pack/soft_spheres.hpp"
 
 namespace dembreak {
@@ -25,13 +24,6 @@ Vec3 uniform_in_ball(Rng& rng, double rho) {
     const Vec3 p(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
     if (p.squaredNorm() <= 1) return rho * p;
   }
-}
-
-/// Two significant digits for progress and error text ("0.015").
-std::string two_digits(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.2g", x);
-  return buf;
 }
 
 std::uint64_t spread_bits(std::uint64_t v) {  // 21 bits → every third bit of 63
@@ -125,7 +117,7 @@ Packing pack_spheres(const AssemblyParams& a, std::uint64_t seed, const Progress
     const double phi = phi0 + (phi1 - phi0) * (k + 1) / opt.growth_stages;
     sys.set_scale(std::cbrt(phi / a.solid_fraction));
     sys.relax(opt.stage_iterations, goal);
-    report(0.1 * (k + 1) / opt.growth_stages, "growing, solid fraction " + two_digits(phi));
+    report(0.1 * (k + 1) / opt.growth_stages, "growing, solid fraction " + sig(phi, 2));
   }
   const double s1 = std::cbrt(phi1 / a.solid_fraction);
 
@@ -147,10 +139,10 @@ Packing pack_spheres(const AssemblyParams& a, std::uint64_t seed, const Progress
     while (done < opt.final_iterations && sys.relax(std::min<std::int64_t>(2000, opt.final_iterations - done), goal) > goal) {
       done += 2000;
       report(0.7 + 0.3 * static_cast<double>(done) / static_cast<double>(opt.final_iterations),
-             "minimising, largest overlap " + two_digits(sys.max_overlap() * unit / a.particle_radius_min) + " r_min");
+             "minimising, largest overlap " + sig(sys.max_overlap() * unit / a.particle_radius_min, 2) + " r_min");
     }
     if (sys.max_overlap() <= aim || attempt + 1 >= opt.max_attempts) break;
-    report(0.1, "jammed with overlap " + two_digits(sys.max_overlap() * unit / a.particle_radius_min) +
+    report(0.1, "jammed with overlap " + sig(sys.max_overlap() * unit / a.particle_radius_min, 2) +
                     " r_min; compressing again, slower");
   }
   sys.confine();
@@ -183,8 +175,8 @@ Packing pack_spheres(const AssemblyParams& a, std::uint64_t seed, const Progress
   report(1.0, "done");
   if (st.max_overlap_ratio > opt.overlap_limit)
     throw RunError(origin + ": assembly.solid_fraction: the spheres jammed before reaching " + num(a.solid_fraction) +
-                   ": largest overlap " + two_digits(st.max_overlap_ratio) + " r_min is above the limit " +
-                   num(opt.overlap_limit) + " r_min; lower the solid fraction or try another --seed");
+                   ": largest overlap " + sig(st.max_overlap_ratio, 2) + " r_min is above the limit " +
+                   num(opt.overlap_limit) + " r_min; lower the solid fraction or try another seed");
   return out;
 }
 

@@ -1,8 +1,9 @@
 #pragma once
-// Random dense packing of spheres in the assembly sphere (DESIGN §2 `pack`, paper §2.3 / Table 1):
+// Random dense packing of spheres in the assembly sphere (docs/tools/pack.md, paper §2.3 / Table 1):
 // radii uniform in [r_min, r_max] drawn first, N from the target solid fraction, then soft-sphere
 // growth with agitation (Lubachevsky–Stillinger style) and a final FIRE overlap minimisation.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -71,5 +72,19 @@ std::vector<std::size_t> morton_order(const Vec3Array& x, double half_width);
 
 /// Largest rA + rB − |xA − xB| over all pairs (cell list), 0 when no two spheres overlap.
 double max_pair_overlap(const Vec3Array& x, const std::vector<double>& r, double half_width);
+
+/// What `pack` is asked to do (docs/tools/pack.md).
+struct PackRequest {
+  std::string output, command_line;
+  std::optional<std::uint64_t> seed;  // replaces assembly.seed (and is recorded in the resolved scene)
+};
+struct PackReport {
+  PackStats stats;
+  double mean_coordination = 0;  // 2M/N of the pairs within η (rA + rB), η = bond.contact_radius_multiplier
+};
+/// The pack tool as a library call: packs the scene's assembly and writes packing.h5
+/// (/particles/{position,radius,mass}) atomically with provenance. The output is opened first, so
+/// that a missing output folder fails before the packing is computed.
+PackReport run_pack(Scene scene, const PackRequest& request, const ProgressFn& progress = {});
 
 }  // namespace dembreak

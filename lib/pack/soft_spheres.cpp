@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "bond/cell_grid.hpp"
+#include "geometry/cell_grid.hpp"
 #include "pack/pack.hpp"
 
 namespace dembreak {

@@ -6,60 +6,44 @@
 
 #include "core/errors.hpp"
 #include "core/format.hpp"
+#include "core/validate.hpp"
 #include "io/hdf5.hpp"
-#include "sim/neighbors.hpp"
+#include "geometry/cell_list.hpp"
 
 namespace dembreak {
-namespace {
-
-void require_finite(const std::string& file, const std::string& dataset, const Vec3Array& v) {
-  for (std::size_t i = 0; i < v.size(); ++i)
-    if (!v[i].allFinite())
-      throw InputError(file + ": dataset " + dataset + ": row " + std::to_string(i) + " is not finite, got (" +
-                       num(v[i][0]) + ", " + num(v[i][1]) + ", " + num(v[i][2]) + ")");
-}
-
-}  // namespace
-
 Assembly read_assembly(const std::string& path, const Scene& scene, double max_overlap_fraction) {
   const H5Reader in(path);
   Assembly a;
   a.position = in.read_vec3("/particles/position");
   const auto n = static_cast<std::int64_t>(a.position.size());
   if (n == 0) throw InputError(path + ": dataset /particles/position: holds no particles");
-  require_finite(path, "/particles/position", a.position);
+  require_finite({path, "/particles/position", ""}, a.position);
   a.radius = in.read_f64("/particles/radius", n);
-  for (std::size_t i = 0; i < a.radius.size(); ++i)
-    if (!(a.radius[i] > 0) || !std::isfinite(a.radius[i]))
-      throw InputError(path + ": dataset /particles/radius: entry " + std::to_string(i) + " must be > 0, got " +
-                       num(a.radius[i]));
+  require_positive({path, "/particles/radius", ""}, a.radius);
 
   a.velocity.assign(a.size(), Vec3::Zero());
   a.angular_velocity.assign(a.size(), Vec3::Zero());
   if (in.has("/particles/velocity")) {
     a.velocity = in.read_vec3("/particles/velocity", n);
-    require_finite(path, "/particles/velocity", a.velocity);
+    require_finite({path, "/particles/velocity", ""}, a.velocity);
     a.has_velocities = true;
   }
   if (in.has("/particles/angular_velocity")) {
     a.angular_velocity = in.read_vec3("/particles/angular_velocity", n);
-    require_finite(path, "/particles/angular_velocity", a.angular_velocity);
+    require_finite({path, "/particles/angular_velocity", ""}, a.angular_velocity);
     a.has_velocities = true;
   }
 
   if (in.has("/bonds/particles")) {
     a.bond_pairs = in.read_int("/bonds/particles", -1, 2);
     const std::size_t m = a.bond_pairs.size() / 2;
+    const DatasetRef pairs{path, "/bonds/particles", "bond"};
+    require_pairs(pairs, a.bond_pairs, n, "particle");
     std::set<std::pair<std::int64_t, std::int64_t>> seen;
     for (std::size_t b = 0; b < m; ++b) {
-      std::int64_t i = a.bond_pairs[2 * b], j = a.bond_pairs[2 * b + 1];
-      const std::string where = path + ": dataset /bonds/particles: bond " + std::to_string(b);
-      if (i < 0 || i >= n || j < 0 || j >= n)
-        throw InputError(where + " refers to particle " + std::to_string(i < 0 || i >= n ? i : j) + ", but there are " +
-                         std::to_string(n) + " particles");
-      if (i == j) throw InputError(where + " joins particle " + std::to_string(i) + " to itself");
+      const std::int64_t i = a.bond_pairs[2 * b], j = a.bond_pairs[2 * b + 1];
       if (!seen.insert({std::min(i, j), std::max(i, j)}).second)
-        throw InputError(where + " repeats the pair (" + std::to_string(i) + ", " + std::to_string(j) + ")");
+        invalid_value(pairs, b, "a pair no other bond joins", "(" + std::to_string(i) + ", " + std::to_string(j) + ")");
     }
     const auto mm = static_cast<std::int64_t>(m);
     if (in.has("/bonds/radius")) {
@@ -78,17 +62,11 @@ Assembly read_assembly(const std::string& path, const Scene& scene, double max_o
                                  a.position[static_cast<std::size_t>(a.bond_pairs[2 * b])])
                                     .norm());
     }
-    for (std::size_t b = 0; b < m; ++b) {
-      if (!(a.bond_radius[b] > 0) || !std::isfinite(a.bond_radius[b]))
-        throw InputError(path + ": dataset /bonds/radius: entry " + std::to_string(b) + " must be > 0, got " +
-                         num(a.bond_radius[b]));
-      if (!(a.bond_length[b] > 0) || !std::isfinite(a.bond_length[b]))
-        throw InputError(path + ": dataset /bonds/length: entry " + std::to_string(b) + " must be > 0, got " +
-                         num(a.bond_length[b]));
-    }
+    require_positive({path, "/bonds/radius", ""}, a.bond_radius);
+    require_positive({path, "/bonds/length", ""}, a.bond_length);
   }
 
-  // Overlaps: bonded and unbonded pairs alike (DESIGN §4: pack keeps them below 1 % of r_min).
+  // Overlaps: bonded and unbonded pairs alike (docs/physics.md: pack keeps them below 1 % of r_min).
   const double r_min = *std::min_element(a.radius.begin(), a.radius.end());
   const double r_max = *std::max_element(a.radius.begin(), a.radius.end());
   CellList cells;

@@ -1,6 +1,6 @@
 #pragma once
 // The input of `simulate`: spheres and (optionally) bonds, as `bond` writes them or as a user
-// writes them by hand (DESIGN §2: only /particles/{position,radius} are required).
+// writes them by hand (docs/file-formats.md: only /particles/{position,radius} are required).
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -25,7 +25,7 @@ struct Assembly {
 
 /// Reads and validates an assembly file: finite positions, positive radii, bond indices in
 /// range and distinct, no two spheres overlapping by more than `max_overlap_fraction` × r_min.
-/// Throws InputError naming the file, dataset and value.
+/// Throws InputError naming the file, dataset and value (the form of core/validate.hpp).
 Assembly read_assembly(const std::string& path, const Scene& scene, double max_overlap_fraction = 0.01);
 
 }  // namespace dembreak

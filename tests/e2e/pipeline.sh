@@ -101,7 +101,7 @@ outside=$(grep -v -e "^\./$killed/" -e "^\./$refit/" -e '^\./master-curve\.' -e 
 dag -q || fail "make -q: not up to date after the resume"
 
 # 5. Touching the scene reruns everything, and the rerun reproduces every number (the tools are
-# deterministic, DESIGN §2).
+# deterministic, docs/architecture.md "Conventions").
 sleep 0.01
 touch "$WORK/e2e.json"
 dag -j2 >"$WORK/run6.log" 2>&1 || fail "rerun after touching the scene failed"

@@ -1,6 +1,6 @@
 #pragma once
-// An independent reference for one sphere's oblique impact on the plate (issue 3, verification
-// item 5): the Hertz–Mindlin no-slip contact of DESIGN §4 with e = 1 (no damping) and the Coulomb
+// An independent reference for one sphere's oblique impact on the plate: the Hertz–Mindlin
+// no-slip contact of docs/physics.md ("Contacts") with e = 1 (no damping) and the Coulomb
 // limit, written as a piecewise-smooth ODE with explicit stick and slip phases and integrated by
 // GSL odeiv2 (rk8pd, tolerances 1e-11), each phase switch located by bisection.
 //

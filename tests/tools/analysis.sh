@@ -1,29 +1,14 @@
 #!/bin/bash
 # label-fragments, fit-ellipsoid, size-distribution from the outside (STYLE 8): a hand-built
 # impact.h5 with known answers (tests/data/analysis/make_impact.py), the ParaView output read back
-# with VTK, and every bad input of issue 4 (exit 2, the message, no output left behind).
+# with VTK, and every bad input the readers reject (exit 2, the message, no output left behind).
 set -u
 BIN=$1
 SRC=$2
 PY=/usr/bin/python3
 GEN="$PY $SRC/tests/data/analysis/make_impact.py"
-W=$(mktemp -d)
-trap 'rm -rf "$W"' EXIT
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
-
-# expect_fail EXIT_CODE MESSAGE OUTPUT -- command...: exit code, stderr text, no output (nor temp) left.
-expect_fail() {
-  local code=$1 msg=$2 out=$3
-  shift 4
-  "$@" >"$W/stdout" 2>"$W/stderr"
-  local rc=$?
-  [ $rc -eq "$code" ] || fail "$* : exit $rc, expected $code ($(cat "$W/stderr"))"
-  grep -qF -- "$msg" "$W/stderr" || fail "$* : stderr lacks '$msg': $(cat "$W/stderr")"
-  [ ! -e "$out" ] || fail "$* : left $out behind"
-  ls "$out".tmp.* >/dev/null 2>&1 && fail "$* : left a temporary file"
-  return 0
-}
+source "$(dirname "$0")/lib.sh"
+W=$WORK
 
 for tool in label-fragments fit-ellipsoid size-distribution; do
   "$BIN/$tool" --help >"$W/help" 2>&1 || fail "$tool --help exit $?"
@@ -76,46 +61,31 @@ grep -q 'file="fragments.vtu"' "$W/fragments.pvd" || fail "pvd does not name fra
 
 # --- bad input: exit 2, naming file, dataset and value; no output left ---
 for v in nan-mass no-bond-state no-failure-mode bad-index no-radius other-mass; do $GEN "$W/$v.h5" $v; done
-expect_fail 2 "nan-mass.h5: dataset /particles/mass: entry 7 must be finite and > 0, got nan" "$W/o.h5" -- \
-  "$BIN/label-fragments" "$W/nan-mass.h5" -o "$W/o.h5"
-expect_fail 2 "no-bond-state.h5: dataset /bonds/intact: missing" "$W/o.h5" -- \
-  "$BIN/label-fragments" "$W/no-bond-state.h5" -o "$W/o.h5"
-expect_fail 2 "bad-index.h5: dataset /bonds/particles: bond 1: particle index out of range [0, 12), got 12" "$W/o.h5" -- \
-  "$BIN/label-fragments" "$W/bad-index.h5" -o "$W/o.h5"
-[ ! -e "$W/o.vtu" ] || fail "label-fragments left o.vtu after bad input"
-expect_fail 2 "no-radius.h5: dataset /particles/radius: missing" "$W/o.h5" -- \
-  "$BIN/label-fragments" "$W/no-radius.h5" -o "$W/o.h5"
-expect_fail 2 "missing.h5: no such file" "$W/o.h5" -- "$BIN/label-fragments" "$W/missing.h5" -o "$W/o.h5"
+expect 2 "nan-mass.h5: dataset /particles/mass: entry 7: must be finite and > 0, got nan" "$BIN/label-fragments" "$W/nan-mass.h5" -o "$W/o.h5"
+expect 2 "no-bond-state.h5: dataset /bonds/intact: missing" "$BIN/label-fragments" "$W/no-bond-state.h5" -o "$W/o.h5"
+expect 2 "bad-index.h5: dataset /bonds/particles: bond 1: must be a particle index in [0, 12), got 12" "$BIN/label-fragments" "$W/bad-index.h5" -o "$W/o.h5"
+expect 2 "no-radius.h5: dataset /particles/radius: missing" "$BIN/label-fragments" "$W/no-radius.h5" -o "$W/o.h5"
+expect 2 "missing.h5: no such file" "$BIN/label-fragments" "$W/missing.h5" -o "$W/o.h5"
 # Fragments of a different impact file: same counts, one mass differs → the digest tells.
-expect_fail 2 "fragments.h5: attribute impact_digest: comes from a different impact file" "$W/o.h5" -- \
-  "$BIN/fit-ellipsoid" "$W/other-mass.h5" "$W/fragments.h5" -o "$W/o.h5"
-expect_fail 2 "attribute impact_digest: comes from a different impact file" "$W/o.json" -- \
-  "$BIN/size-distribution" "$W/other-mass.h5" "$W/fragments.h5" "$W/sizes.h5" -o "$W/o.json"
+expect 2 "fragments.h5: attribute impact_digest: comes from a different impact file" "$BIN/fit-ellipsoid" "$W/other-mass.h5" "$W/fragments.h5" -o "$W/o.h5"
+expect 2 "attribute impact_digest: comes from a different impact file" "$BIN/size-distribution" "$W/other-mass.h5" "$W/fragments.h5" "$W/sizes.h5" -o "$W/o.json"
 # Fragments of an impact with a different particle count.
 cp "$W/fragments.h5" "$W/fragments11.h5"
 $PY -c "import h5py,sys
 with h5py.File(sys.argv[1],'a') as f:
     x=f['/particles/fragment'][:]; del f['/particles/fragment']; f['/particles/fragment']=x[:11]" "$W/fragments11.h5"
-expect_fail 2 "fragments11.h5: dataset /particles/fragment: has 11 entries but $W/impact.h5 has 12 particles" "$W/o.h5" -- \
-  "$BIN/fit-ellipsoid" "$W/impact.h5" "$W/fragments11.h5" -o "$W/o.h5"
-expect_fail 2 "--alpha: must be in (0, 1], got 2" "$W/o.h5" -- "$BIN/fit-ellipsoid" "$W/impact.h5" "$W/fragments.h5" -o "$W/o.h5" --alpha 2
-expect_fail 2 "--method" "$W/o.h5" -- "$BIN/fit-ellipsoid" "$W/impact.h5" "$W/fragments.h5" -o "$W/o.h5" --method hull
+expect 2 "fragments11.h5: dataset /particles/fragment: has 11 entries but $W/impact.h5 has 12 particles" "$BIN/fit-ellipsoid" "$W/impact.h5" "$W/fragments11.h5" -o "$W/o.h5"
+expect 2 "--alpha: must be in (0, 1], got 2" "$BIN/fit-ellipsoid" "$W/impact.h5" "$W/fragments.h5" -o "$W/o.h5" --alpha 2
+expect 2 "--method: hull not in {moments,surface}" "$BIN/fit-ellipsoid" "$W/impact.h5" "$W/fragments.h5" -o "$W/o.h5" --method hull
 # A sizes file from other fragments: relabel one particle into another fragment.
 cp "$W/fragments.h5" "$W/fragments2.h5"
 $PY -c "import h5py,sys
 with h5py.File(sys.argv[1],'a') as f:
     f['/fragments/mass'][0]=3.0; f['/fragments/mass'][1]=3.0" "$W/fragments2.h5"
-expect_fail 2 "fragments2.h5: dataset /fragments/mass: fragment 0 has mass 3 but 4 in" "$W/o.json" -- \
-  "$BIN/size-distribution" "$W/impact.h5" "$W/fragments2.h5" "$W/sizes.h5" -o "$W/o.json"
-expect_fail 2 "--set numerics.end_time=1: only analysis.* and master_curve.* keys" "$W/o.json" -- \
-  "$BIN/size-distribution" "$W/impact.h5" "$W/fragments.h5" "$W/sizes.h5" -o "$W/o.json" --set numerics.end_time=1
-expect_fail 2 "analysis.debris_cut" "$W/o.json" -- \
-  "$BIN/size-distribution" "$W/impact.h5" "$W/fragments.h5" "$W/sizes.h5" -o "$W/o.json" --set analysis.debris_cut=-1
-expect_fail 2 "dataset /bonds/failure_mode: missing" "$W/o.json" -- \
-  "$BIN/size-distribution" "$W/no-failure-mode.h5" "$W/fragments.h5" "$W/sizes.h5" -o "$W/o.json"
+expect 2 "fragments2.h5: dataset /fragments/mass: fragment 0 has mass 3 but 4 in" "$BIN/size-distribution" "$W/impact.h5" "$W/fragments2.h5" "$W/sizes.h5" -o "$W/o.json"
+expect 2 "override numerics.end_time=1: only analysis.* and master_curve.* keys" "$BIN/size-distribution" "$W/impact.h5" "$W/fragments.h5" "$W/sizes.h5" -o "$W/o.json" --set numerics.end_time=1
+expect 2 "analysis.debris_cut" "$BIN/size-distribution" "$W/impact.h5" "$W/fragments.h5" "$W/sizes.h5" -o "$W/o.json" --set analysis.debris_cut=-1
+expect 2 "--debris-cut: must be > 0, got -1" "$BIN/size-distribution" "$W/impact.h5" "$W/fragments.h5" "$W/sizes.h5" -o "$W/o.json" --debris-cut -1
+expect 2 "dataset /bonds/failure_mode: missing" "$BIN/size-distribution" "$W/no-failure-mode.h5" "$W/fragments.h5" "$W/sizes.h5" -o "$W/o.json"
 
-if [ $fails -ne 0 ]; then
-  echo "$fails failure(s)"
-  exit 1
-fi
-echo "analysis tools: all checks passed"
+finish "analysis tools"

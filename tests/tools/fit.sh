@@ -7,26 +7,7 @@ BIN=$1
 SRC=$2
 PY=/usr/bin/python3
 TOOL=$BIN/fit-master-curve
-WORK=$(mktemp -d)
-trap 'rm -rf "$WORK"' EXIT
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
-
-# expect CODE MESSAGE ARGS...: exit code, a substring of stderr, and no output file left.
-expect() {
-  local code=$1 msg=$2
-  shift 2
-  rm -f "$WORK/out.json" "$WORK/out.png"
-  ${RUN_WITH:-} "$TOOL" "$@" >"$WORK/stdout" 2>"$WORK/stderr"
-  local rc=$?
-  [ "$rc" = "$code" ] || fail "exit $rc, expected $code: $* ($(cat "$WORK/stderr"))"
-  grep -qF -- "$msg" "$WORK/stderr" || fail "stderr lacks '$msg': $* -> $(cat "$WORK/stderr")"
-  grep -q '^fit-master-curve: error: ' "$WORK/stderr" || fail "no 'fit-master-curve: error:' prefix: $*"
-  [ ! -e "$WORK/out.json" ] || fail "output left behind: $*"
-  [ ! -e "$WORK/out.png" ] || fail "plot left behind: $*"
-  ls "$WORK" | grep -q '\.tmp\.' && fail "temporary file left behind: $*"
-  return 0
-}
+source "$(dirname "$0")/lib.sh"
 
 # Usage and version
 "$TOOL" --help >"$WORK/help" || fail "--help exit code"
@@ -90,48 +71,47 @@ import json, sys
 for f in sys.argv[1:]:
     d = json.load(open(f)); $stmt; json.dump(d, open(f, 'w'))" "$@"
 }
-expect 2 "no psd.json files given" -o "$WORK/out.json"
-expect 2 "cannot open" "$WORK/none.json" -o "$WORK/out.json"
-expect 2 "output folder" "$WORK"/syn/*.json -o "$WORK/nofolder/out.json"
+expect 2 "no psd.json files given" "$TOOL" -o "$WORK/out.json"
+expect 2 "cannot open" "$TOOL" "$WORK/none.json" -o "$WORK/out.json"
+expect 2 "output folder" "$TOOL" "$WORK"/syn/*.json -o "$WORK/nofolder/out.json"
 
 cp -r "$WORK/syn" "$WORK/zero"; edit_all "d['breakage_ratio']=0" "$WORK"/zero/*.json
-expect 2 "all 25 breakage ratios are 0" "$WORK"/zero/*.json -o "$WORK/out.json"
+expect 2 "all 25 breakage ratios are 0" "$TOOL" "$WORK"/zero/*.json -o "$WORK/out.json"
 cp -r "$WORK/syn" "$WORK/one"; edit_all "d['breakage_ratio']=1" "$WORK"/one/*.json
-expect 2 "all 25 breakage ratios are 1" "$WORK"/one/*.json -o "$WORK/out.json"
+expect 2 "all 25 breakage ratios are 1" "$TOOL" "$WORK"/one/*.json -o "$WORK/out.json"
 
 cp -r "$WORK/syn" "$WORK/few"; edit_all "d['breakage_ratio']=0" "$WORK"/few/psd_v{20,30,40}_a90.json
-expect 2 "fewer than two normal-impact cases (angle_deg = 90) with breakage_ratio > 0: got 1" "$WORK"/few/*.json -o "$WORK/out.json"
+expect 2 "fewer than two normal-impact cases (angle_deg = 90) with breakage_ratio > 0: got 1" "$TOOL" "$WORK"/few/*.json -o "$WORK/out.json"
 
 cp -r "$WORK/syn" "$WORK/nan"; edit "$WORK/syn/psd_v30_a60.json" "$WORK/nan/psd_v30_a60.json" "d['breakage_ratio']=None"
-expect 2 "psd_v30_a60.json: breakage_ratio: must be a number, got null" "$WORK"/nan/*.json -o "$WORK/out.json"
+expect 2 "psd_v30_a60.json: breakage_ratio: must be a number, got null" "$TOOL" "$WORK"/nan/*.json -o "$WORK/out.json"
 sed 's/"breakage_ratio": [0-9.e-]*/"breakage_ratio": NaN/' "$WORK/syn/psd_v30_a60.json" >"$WORK/nan/psd_v30_a60.json"
-expect 2 "psd_v30_a60.json: not valid JSON" "$WORK"/nan/*.json -o "$WORK/out.json"
+expect 2 "psd_v30_a60.json: not valid JSON" "$TOOL" "$WORK"/nan/*.json -o "$WORK/out.json"
 
 cp -r "$WORK/syn" "$WORK/miss"; edit "$WORK/syn/psd_v40_a45.json" "$WORK/miss/psd_v40_a45.json" "del d['velocity']"
-expect 2 "psd_v40_a45.json: velocity: missing" "$WORK"/miss/*.json -o "$WORK/out.json"
+expect 2 "psd_v40_a45.json: velocity: missing" "$TOOL" "$WORK"/miss/*.json -o "$WORK/out.json"
 edit "$WORK/syn/psd_v40_a45.json" "$WORK/miss/psd_v40_a45.json" "d['angle_deg']=120"
-expect 2 "psd_v40_a45.json: angle_deg: must be in (0, 90], got 120" "$WORK"/miss/*.json -o "$WORK/out.json"
+expect 2 "psd_v40_a45.json: angle_deg: must be in (0, 90], got 120" "$TOOL" "$WORK"/miss/*.json -o "$WORK/out.json"
 edit "$WORK/syn/psd_v40_a45.json" "$WORK/miss/psd_v40_a45.json" "d['breakage_ratio']=1.5"
-expect 2 "psd_v40_a45.json: breakage_ratio: must be in [0, 1], got 1.5" "$WORK"/miss/*.json -o "$WORK/out.json"
+expect 2 "psd_v40_a45.json: breakage_ratio: must be in [0, 1], got 1.5" "$TOOL" "$WORK"/miss/*.json -o "$WORK/out.json"
 
 cp -r "$WORK/syn" "$WORK/mixed"; edit "$WORK/syn/psd_v60_a30.json" "$WORK/mixed/psd_v60_a30.json" "d['particle_size']=0.04"
-expect 2 "particle_size: 0.04 m differs from 0.05 m" "$WORK"/mixed/*.json -o "$WORK/out.json"
-grep -qF -- "--size" "$WORK/stderr" || fail "mixed sizes: no hint to --size"
+expect 2 "particle_size: 0.04 m differs from 0.05 m" "$TOOL" "$WORK"/mixed/*.json -o "$WORK/out.json"
+grep -qF -- "give one size for all cases" "$EXPECT_STDERR" || fail "mixed sizes: no hint to one size"
 "$TOOL" "$WORK"/mixed/*.json -o "$WORK/sized.json" --size 0.05 >/dev/null 2>&1 || fail "mixed sizes with --size"
 edit "$WORK/syn/psd_v60_a30.json" "$WORK/mixed/psd_v60_a30.json" "d['impact_number']=2"
-expect 2 "impact_number: 2 differs from 1" "$WORK"/mixed/*.json -o "$WORK/out.json"
-expect 2 "--size: x: must be > 0 (m), got -1" "$WORK"/syn/*.json -o "$WORK/out.json" --size -1
+expect 2 "impact_number: 2 differs from 1" "$TOOL" "$WORK"/mixed/*.json -o "$WORK/out.json"
+expect 2 "--size: x: must be > 0 (m), got -1" "$TOOL" "$WORK"/syn/*.json -o "$WORK/out.json" --size -1
 
 cp -r "$WORK/syn" "$WORK/flat"; edit_all "d['breakage_ratio']=0" "$WORK"/flat/*_a[3-7]*.json
-expect 2 "pass --fix-psi" "$WORK"/flat/*.json -o "$WORK/out.json"
+expect 2 "fix psi instead of fitting it" "$TOOL" "$WORK"/flat/*.json -o "$WORK/out.json"
 
 # A fit that does not converge: exit 1
-expect 1 "did not converge" "$WORK"/syn/*.json -o "$WORK/out.json" --max-iterations 1
-grep -qF -- "--max-iterations" "$WORK/stderr" || fail "no hint to --max-iterations"
+expect 1 "did not converge" "$TOOL" "$WORK"/syn/*.json -o "$WORK/out.json" --max-iterations 1
+grep -qF -- "raise the solver's iteration limit" "$EXPECT_STDERR" || fail "no hint to the iteration limit"
 
 # gnuplot missing: a clear error, neither the JSON nor the PNG written
 mkdir -p "$WORK/emptybin"
-RUN_WITH="env PATH=$WORK/emptybin" expect 1 "cannot run gnuplot" "$WORK"/syn/*.json -o "$WORK/out.json" --plot "$WORK/out.png"
+RUN_WITH="env PATH=$WORK/emptybin" expect 1 "cannot run gnuplot" "$TOOL" "$WORK"/syn/*.json -o "$WORK/out.json" --plot "$WORK/out.png"
 
-[ "$fails" = 0 ] || { echo "$fails failure(s)"; exit 1; }
-echo "fit.sh: all checks passed"
+finish fit.sh

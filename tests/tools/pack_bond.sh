@@ -8,26 +8,8 @@ SRC=$2
 PY=/usr/bin/python3
 BAD=$SRC/tests/data/bad
 TINY=$SRC/data/scenes/tiny.json
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-
-# Runs TOOL ARGS... expecting exit 2, `TOOL: error: ` and MESSAGE on stderr, and no output file
-# (nor a leftover temporary) at $T/out.h5.
-expect_error() {
-  local message=$1 tool=$2
-  shift 2
-  rm -f "$T"/out.h5*
-  "$BIN/$tool" "$@" >"$T/stdout" 2>"$T/stderr"
-  local rc=$?
-  [ "$rc" -eq 2 ] || fail "$tool $*: exit $rc, expected 2 ($(head -c 300 "$T/stderr"))"
-  grep -q "^$tool: error: " "$T/stderr" || fail "$tool $*: stderr does not start with '$tool: error: ': $(head -c 300 "$T/stderr")"
-  grep -qF -- "$message" "$T/stderr" || fail "$tool $*: stderr lacks '$message': $(head -c 300 "$T/stderr")"
-  [ ! -s "$T/stdout" ] || fail "$tool $*: printed on stdout: $(head -c 200 "$T/stdout")"
-  ls "$T"/out.h5* >/dev/null 2>&1 && fail "$tool $*: left an output file: $(ls "$T"/out.h5*)"
-  return 0
-}
+source "$(dirname "$0")/lib.sh"
+T=$WORK
 
 # --- usage ---------------------------------------------------------------------------------------
 for tool in pack bond; do
@@ -35,7 +17,7 @@ for tool in pack bond; do
   grep -q "^Usage:" "$T/help" || fail "$tool --help prints no Usage: line"
   grep -q "Exit codes" "$T/help" || fail "$tool --help does not list the exit codes"
   "$BIN/$tool" --version >/dev/null 2>&1 || fail "$tool --version exits non-zero"
-  expect_error "required" "$tool"  # no arguments
+  expect 2 "required" "$BIN/$tool"  # no arguments
 done
 grep -q -- "--seed" <("$BIN/pack" --help) || fail "pack --help does not mention --seed"
 
@@ -48,32 +30,32 @@ for scene in "$BAD"/scene_*.json; do
   message=$(cat "$BAD/$name.expect")
   if [[ " $KNOWN_BROKEN " == *" $name "* ]]; then
     before=$failures
-    expect_error "$scene: $message" pack "$scene" -o "$T/out.h5" >/dev/null
+    expect 2 "$scene: $message" "$BIN/pack" "$scene" -o "$T/out.h5" >/dev/null
     if [ "$failures" -eq "$before" ]; then fail "$name now passes: remove it from KNOWN_BROKEN"; else failures=$before; echo "known broken: $name"; fi
     continue
   fi
-  expect_error "$scene: $message" pack "$scene" -o "$T/out.h5"
+  expect 2 "$scene: $message" "$BIN/pack" "$scene" -o "$T/out.h5"
 done
 # bond reads the scene through the same reader.
-expect_error "$BAD/scene_unknown_key.json: assembly.colour: unknown key" bond "$BAD/scene_unknown_key.json" "$BAD/packing_no_radius.h5" -o "$T/out.h5"
+expect 2 "$BAD/scene_unknown_key.json: assembly.colour: unknown key" "$BIN/bond" "$BAD/scene_unknown_key.json" "$BAD/packing_no_radius.h5" -o "$T/out.h5"
 
 # --- files that are missing or unreadable, overrides, output folder --------------------------------
-expect_error "$T/missing.json: cannot open scene file" pack "$T/missing.json" -o "$T/out.h5"
+expect 2 "$T/missing.json: cannot open scene file" "$BIN/pack" "$T/missing.json" -o "$T/out.h5"
 mkdir -p "$T/a_folder"
-expect_error "$T/a_folder" pack "$T/a_folder" -o "$T/out.h5"  # a folder is not a readable scene
-expect_error "assembly.radius: must be a number, got a string \"NaN\"" pack "$TINY" --set assembly.radius=NaN -o "$T/out.h5"
-expect_error "(with --set): assembly.solid_fraction: must be in (0, 0.7405], got 0.9" pack "$TINY" --set assembly.solid_fraction=0.9 -o "$T/out.h5"
-expect_error "assembly.colour: unknown key" pack "$TINY" --set assembly.colour=1 -o "$T/out.h5"
-expect_error "assembly.particle_radius_min: must be > 0, got -0.001" pack "$TINY" --set assembly.particle_radius_min=-1e-3 -o "$T/out.h5"
-expect_error "output folder" pack "$TINY" -o "$T/no/such/folder/out.h5"
-expect_error "--seed" pack "$TINY" --seed -3 -o "$T/out.h5"
+expect 2 "$T/a_folder" "$BIN/pack" "$T/a_folder" -o "$T/out.h5"  # a folder is not a readable scene
+expect 2 "assembly.radius: must be a number, got a string \"NaN\"" "$BIN/pack" "$TINY" --set assembly.radius=NaN -o "$T/out.h5"
+expect 2 "(with overrides): assembly.solid_fraction: must be in (0, 0.7405], got 0.9" "$BIN/pack" "$TINY" --set assembly.solid_fraction=0.9 -o "$T/out.h5"
+expect 2 "assembly.colour: unknown key" "$BIN/pack" "$TINY" --set assembly.colour=1 -o "$T/out.h5"
+expect 2 "assembly.particle_radius_min: must be > 0, got -0.001" "$BIN/pack" "$TINY" --set assembly.particle_radius_min=-1e-3 -o "$T/out.h5"
+expect 2 "output folder" "$BIN/pack" "$TINY" -o "$T/no/such/folder/out.h5"
+expect 2 "--seed" "$BIN/pack" "$TINY" --seed -3 -o "$T/out.h5"
 
 # --- the corpus of bad packings (inputs of bond) ----------------------------------------------------
 for packing in "$BAD"/packing_*.h5; do
   name=$(basename "$packing" .h5)
-  expect_error "$packing: $(cat "$BAD/$name.expect")" bond "$TINY" "$packing" -o "$T/out.h5"
+  expect 2 "$packing: $(cat "$BAD/$name.expect")" "$BIN/bond" "$TINY" "$packing" -o "$T/out.h5"
 done
-expect_error "$T/missing.h5: no such file" bond "$TINY" "$T/missing.h5" -o "$T/out.h5"
+expect 2 "$T/missing.h5: no such file" "$BIN/bond" "$TINY" "$T/missing.h5" -o "$T/out.h5"
 
 # --- successful runs ------------------------------------------------------------------------------
 "$BIN/pack" "$TINY" --seed 5 -o "$T/p5.h5" >"$T/pack.out" 2>"$T/pack.err" || fail "pack tiny: exit $? ($(cat "$T/pack.err"))"
@@ -156,5 +138,4 @@ for b in bad:
 sys.exit(1 if bad else 0)
 PYEOF
 
-[ "$failures" -eq 0 ] || { echo "$failures failure(s)"; exit 1; }
-echo "pack_bond: all checks passed"
+finish pack_bond

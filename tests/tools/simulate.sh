@@ -1,5 +1,5 @@
 #!/bin/bash
-# simulate from the outside: a hand-written assembly runs and writes the DESIGN §2 datasets and a
+# simulate from the outside: a hand-written assembly runs and writes the datasets of docs/file-formats.md and a
 # ParaView snapshot series (read back with VTK); every bad input fails with exit 2, names the
 # file, dataset or option and the value, and leaves no output behind.
 set -u
@@ -8,24 +8,7 @@ SRC=$2
 PY=/usr/bin/python3
 TOOL=$BIN/simulate
 SCENE=$SRC/data/scenes/paper.json
-WORK=$(mktemp -d)
-trap 'rm -rf "$WORK"' EXIT
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
-
-expect() {  # expect CODE MESSAGE ARGS...
-  local code=$1 msg=$2
-  shift 2
-  rm -f "$WORK/out.h5"
-  "$TOOL" "$@" >"$WORK/stdout" 2>"$WORK/stderr"
-  local rc=$?
-  [ "$rc" = "$code" ] || fail "exit $rc, expected $code: $* ($(cat "$WORK/stderr"))"
-  grep -qF -- "$msg" "$WORK/stderr" || fail "stderr lacks '$msg': $* -> $(cat "$WORK/stderr")"
-  grep -q '^simulate: error: ' "$WORK/stderr" || fail "no 'simulate: error:' prefix: $*"
-  [ ! -e "$WORK/out.h5" ] || fail "output left behind: $*"
-  ls "$WORK" | grep -q '\.tmp\.' && fail "temporary file left behind: $*"
-  return 0
-}
+source "$(dirname "$0")/lib.sh"
 
 # Hand-written inputs (h5py): one free sphere, a bonded pair, and the bad variants.
 $PY - "$WORK" <<'PYEOF' || fail "making inputs"
@@ -55,7 +38,7 @@ for word in Usage --velocity --angle --end-time --threads --snapshots --set --ex
   grep -qF -- "$word" "$WORK/help" || fail "--help lacks $word"
 done
 
-# A run: datasets and attributes of DESIGN §2, and the energy balance.
+# A run: datasets and attributes of docs/file-formats.md, and the energy balance.
 "$TOOL" "$SCENE" "$WORK/pair.h5" --velocity 10 --angle 60 --end-time 2e-5 -o "$WORK/impact.h5" --snapshots 3 \
   --set numerics.energy_interval=1e-6 >"$WORK/stdout" 2>"$WORK/stderr" || fail "pair run: $(cat "$WORK/stderr")"
 grep -q '^simulate: .* steps of 7.53e-08 s, broken bonds' "$WORK/stdout" || fail "summary: $(cat "$WORK/stdout")"
@@ -135,31 +118,28 @@ grep -qE '^  bonds \(EBPM, Eqs 4-13\) +on +1 bonds in the assembly$' "$WORK/stde
 
 # Bad input: exit 2, naming what is wrong.
 O=(-o "$WORK/out.h5")
-expect 2 "dataset /particles/radius: missing" "$SCENE" "$WORK/noradius.h5" --velocity 10 --angle 90 "${O[@]}"
-expect 2 "bond 0 refers to particle 2, but there are 2 particles" "$SCENE" "$WORK/badbond.h5" --velocity 10 --angle 90 "${O[@]}"
-expect 2 "/particles/position: row 0 is not finite" "$SCENE" "$WORK/nan.h5" --velocity 10 --angle 90 "${O[@]}"
-expect 2 "spheres 0 and 1 overlap by" "$SCENE" "$WORK/overlap.h5" --velocity 10 --angle 90 "${O[@]}"
-expect 2 "not an HDF5 file" "$SCENE" "$WORK/text.h5" --velocity 10 --angle 90 "${O[@]}"
-expect 2 "no such file" "$SCENE" "$WORK/missing.h5" --velocity 10 --angle 90 "${O[@]}"
-expect 2 "--angle: must be in (0, 90] degrees, got 0" "$SCENE" "$WORK/one.h5" --velocity 10 --angle 0 "${O[@]}"
-expect 2 "--angle: must be in (0, 90] degrees, got 95" "$SCENE" "$WORK/one.h5" --velocity 10 --angle 95 "${O[@]}"
-expect 2 "--velocity: must be a finite number >= 0, got -1" "$SCENE" "$WORK/one.h5" --velocity -1 --angle 90 "${O[@]}"
-expect 2 "--velocity: 0 is allowed only when" "$SCENE" "$WORK/one.h5" --velocity 0 --angle 90 "${O[@]}"
-expect 2 "--end-time: must be > 0, got 0" "$SCENE" "$WORK/one.h5" --velocity 10 --angle 90 --end-time 0 "${O[@]}"
-expect 2 "numerics.time_step_factor: must be in (0, 10], got 0" "$SCENE" "$WORK/one.h5" --velocity 10 --angle 90 \
+expect 2 "dataset /particles/radius: missing" "$TOOL" "$SCENE" "$WORK/noradius.h5" --velocity 10 --angle 90 "${O[@]}"
+expect 2 "dataset /bonds/particles: bond 0: must be a particle index in [0, 2), got 2" "$TOOL" "$SCENE" "$WORK/badbond.h5" --velocity 10 --angle 90 "${O[@]}"
+expect 2 "dataset /particles/position: row 0: must be finite, got (0, 0, nan)" "$TOOL" "$SCENE" "$WORK/nan.h5" --velocity 10 --angle 90 "${O[@]}"
+expect 2 "spheres 0 and 1 overlap by" "$TOOL" "$SCENE" "$WORK/overlap.h5" --velocity 10 --angle 90 "${O[@]}"
+expect 2 "not an HDF5 file" "$TOOL" "$SCENE" "$WORK/text.h5" --velocity 10 --angle 90 "${O[@]}"
+expect 2 "no such file" "$TOOL" "$SCENE" "$WORK/missing.h5" --velocity 10 --angle 90 "${O[@]}"
+expect 2 "--angle: must be in (0, 90] degrees, got 0" "$TOOL" "$SCENE" "$WORK/one.h5" --velocity 10 --angle 0 "${O[@]}"
+expect 2 "--angle: must be in (0, 90] degrees, got 95" "$TOOL" "$SCENE" "$WORK/one.h5" --velocity 10 --angle 95 "${O[@]}"
+expect 2 "--velocity: must be a finite number >= 0, got -1" "$TOOL" "$SCENE" "$WORK/one.h5" --velocity -1 --angle 90 "${O[@]}"
+expect 2 "--velocity: 0 is allowed only when" "$TOOL" "$SCENE" "$WORK/one.h5" --velocity 0 --angle 90 "${O[@]}"
+expect 2 "--end-time: must be > 0, got 0" "$TOOL" "$SCENE" "$WORK/one.h5" --velocity 10 --angle 90 --end-time 0 "${O[@]}"
+expect 2 "numerics.time_step_factor: must be in (0, 10], got 0" "$TOOL" "$SCENE" "$WORK/one.h5" --velocity 10 --angle 90 \
   --set numerics.time_step_factor=0 "${O[@]}"
-expect 2 "bond.tensile_strength: must be > 0, got -6e+07" "$SCENE" "$WORK/one.h5" --velocity 10 --angle 90 \
+expect 2 "bond.tensile_strength: must be > 0, got -6e+07" "$TOOL" "$SCENE" "$WORK/one.h5" --velocity 10 --angle 90 \
   --set bond.tensile_strength=-6e7 "${O[@]}"
-expect 2 "output folder" "$SCENE" "$WORK/one.h5" --velocity 10 --angle 90 -o "$WORK/nowhere/out.h5"
-"$TOOL" "$SCENE" >/dev/null 2>"$WORK/stderr"
-[ $? = 2 ] && grep -q "Usage" "$WORK/stderr" || fail "missing arguments: exit 2 with Usage"
+expect 2 "output folder" "$TOOL" "$SCENE" "$WORK/one.h5" --velocity 10 --angle 90 -o "$WORK/nowhere/out.h5"
+expect 2 "required" "$TOOL" "$SCENE"
+grep -q "Usage" "$EXPECT_STDERR" || fail "missing arguments: no Usage"
 
 # An unstable time-step factor stops the run with exit 1 and names the cause.
-"$TOOL" "$SCENE" "$WORK/pair.h5" --velocity 10 --angle 90 --end-time 2e-5 --set numerics.time_step_factor=2 \
-  -o "$WORK/out.h5" >/dev/null 2>"$WORK/stderr"
-[ $? = 1 ] || fail "unstable run: expected exit 1"
-grep -q "time-step factor 2 is at or above the measured stable limit" "$WORK/stderr" || fail "unstable message: $(cat "$WORK/stderr")"
-[ ! -e "$WORK/out.h5" ] || fail "unstable run left output"
+expect 1 "time-step factor 2 is at or above the measured stable limit" "$TOOL" "$SCENE" "$WORK/pair.h5" --velocity 10 \
+  --angle 90 --end-time 2e-5 --set numerics.time_step_factor=2 -o "$WORK/out.h5"
 
 # A run killed midway leaves no impact.h5.
 "$TOOL" "$SCENE" "$WORK/pair.h5" --velocity 10 --angle 90 --end-time 10 -o "$WORK/killed.h5" >/dev/null 2>&1 &
@@ -168,5 +148,4 @@ kill -9 $! 2>/dev/null
 wait $! 2>/dev/null
 [ ! -e "$WORK/killed.h5" ] || fail "killed run left killed.h5"
 
-echo "simulate.sh: $fails failures"
-[ "$fails" = 0 ]
+finish simulate.sh

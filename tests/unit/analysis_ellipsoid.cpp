@@ -1,4 +1,4 @@
-// Equivalent ellipsoids (DESIGN §4) against analytic covariances, a packed ellipsoid of known axes,
+// Equivalent ellipsoids (docs/physics.md, "Analysis") against analytic covariances, a packed ellipsoid of known axes,
 // exact quadric recovery, rotations and degenerate clusters; sizes of Eq. 18.
 #include <gtest/gtest.h>
 

@@ -196,7 +196,7 @@ TEST(AnalysisRuns, BadImpactFiles) {
     run_label_fragments(path, out, "test");
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("/bonds/particles: bond 1: particle index out of range [0, 12), got 12"),
+    EXPECT_NE(std::string(e.what()).find("/bonds/particles: bond 1: must be a particle index in [0, 12), got 12"),
               std::string::npos) << e.what();
   }
   EXPECT_FALSE(fs::exists(out));

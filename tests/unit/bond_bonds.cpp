@@ -1,4 +1,4 @@
-// bond: the bond set against a brute-force O(N²) search (issue 2 acceptance), the bond radius and
+// bond: the bond set against a brute-force O(N²) search, the bond radius and
 // length against their definitions, and the statistics on hand-built cases.
 #include <gtest/gtest.h>
 
@@ -107,8 +107,8 @@ TEST(BondInput, BadParticlesNameDatasetAndValue) {
     }
     return std::string("no error");
   };
-  EXPECT_EQ(message({Vec3(0, 0, 0)}, {-0.001}), "p.h5: /particles/radius: must be finite and > 0, got -0.001 at index 0");
-  EXPECT_EQ(message({Vec3(0, std::nan(""), 0)}, {0.001}).rfind("p.h5: /particles/position: must be finite, got ", 0), 0u);
-  EXPECT_EQ(message({Vec3(0, 0, 0), Vec3(1, 0, 0)}, {0.001}).rfind("p.h5: /particles/radius: must have one value", 0), 0u);
+  EXPECT_EQ(message({Vec3(0, 0, 0)}, {-0.001}), "p.h5: dataset /particles/radius: entry 0: must be finite and > 0, got -0.001");
+  EXPECT_EQ(message({Vec3(0, std::nan(""), 0)}, {0.001}), "p.h5: dataset /particles/position: row 0: must be finite, got (0, nan, 0)");
+  EXPECT_EQ(message({Vec3(0, 0, 0), Vec3(1, 0, 0)}, {0.001}).rfind("p.h5: dataset /particles/radius: must have one value", 0), 0u);
   EXPECT_EQ(message({Vec3(0, 0, 0)}, {0.001}), "no error");
 }

@@ -76,7 +76,7 @@ TEST(EbpmStiffness, AxialTorsionalAndBendingAgainstBeamTheory) {
 }
 
 TEST(EbpmStiffness, EndMomentsBalanceTheEndShear) {
-  // M_α + M_β + L x̂ × F_β = 0 for every deformation (DESIGN §4: no extra r × F moment).
+  // M_α + M_β + L x̂ × F_β = 0 for every deformation (docs/physics.md: no extra r × F moment).
   const Stiffness k = paper_bond();
   Rng rng(3);
   for (int trial = 0; trial < 100; ++trial) {

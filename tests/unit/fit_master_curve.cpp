@@ -154,7 +154,7 @@ TEST(FitMasterCurve, FixedPsiSkipsStageTwo) {
 }
 
 TEST(FitMasterCurve, SizeAndImpactNumberOnlyScaleFMat) {
-  // Only f_Mat x k is identifiable (DESIGN §4): doubling x halves f_Mat, W_min unchanged.
+  // Only f_Mat x k is identifiable (docs/physics.md, "Master curve"): doubling x halves f_Mat, W_min unchanged.
   MasterCurveOptions o;
   o.size = 0.1;
   const auto fit = fit_master_curve(sweep(), o);
@@ -182,7 +182,7 @@ TEST(FitMasterCurve, RefusesDataThatCannotDetermineTheCurve) {
   EXPECT_NE(input_error(cases).find("breakage_ratio 1"), std::string::npos) << input_error(cases);
 
   cases = select(sweep(), true);
-  EXPECT_NE(input_error(cases).find("pass --fix-psi"), std::string::npos) << input_error(cases);
+  EXPECT_NE(input_error(cases).find("fix psi instead of fitting it"), std::string::npos) << input_error(cases);
   MasterCurveOptions fixed;
   fixed.fixed_psi = 0.27;
   EXPECT_EQ(input_error(cases, fixed), "");  // normal impacts alone are fine with ψ given
@@ -200,6 +200,8 @@ TEST(FitMasterCurve, ANonConvergingFitIsARunError) {
     FAIL() << "expected a RunError";
   } catch (const RunError& e) {
     EXPECT_NE(std::string(e.what()).find("did not converge"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("--max-iterations"), std::string::npos) << e.what();
+    // The advice names the knob, not a command-line option (the library knows none).
+    EXPECT_NE(std::string(e.what()).find("raise the solver's iteration limit"), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).find("--"), std::string::npos) << e.what();
   }
 }

@@ -14,7 +14,7 @@ const VogelPeukert paper{0.037, 102.5, 0.05, 1};  // §5.2: f_Mat, W_m,min, x = 
 }
 
 TEST(FitVogelPeukert, PaperPredictionsToThePrintedDigits) {
-  // Wang, Ge & Chen (2022) Fig. 20 / issue 5: P(20) = 0.165, P(40) = 0.725, P(60) = 0.957 at
+  // Wang, Ge & Chen (2022) Fig. 20: P(20) = 0.165, P(40) = 0.725, P(60) = 0.957 at
   // W = v²/2; printed to 3 decimals, so equal to within half a unit of the last digit.
   EXPECT_NEAR(breakage_probability(paper, 0.5 * 20 * 20), 0.165, 0.0005);
   EXPECT_NEAR(breakage_probability(paper, 0.5 * 40 * 40), 0.725, 0.0005);

@@ -1,4 +1,4 @@
-// pack: the acceptance items of issue 2 on small assemblies (the paper-size packs are in
+// pack: what docs/tools/pack.md promises, on small assemblies (the paper-size packs are in
 // slow_pack_paper.cpp). Every check is against an independent computation: the formula for N,
 // a brute-force O(N²) overlap scan, a hand-rolled Kolmogorov–Smirnov test, a bit-by-bit Morton code.
 #include <gtest/gtest.h>
@@ -88,7 +88,7 @@ TEST(PackCount, FromTargetSolidFraction) {
     m3 += r * r * r / k;
   }
   EXPECT_EQ(particle_count(a), std::llround(0.63 * std::pow(0.05, 3) / m3));
-  EXPECT_NEAR(static_cast<double>(particle_count(a)), 25900, 0.03 * 25900);  // issue 2: ≈ 25,900
+  EXPECT_NEAR(static_cast<double>(particle_count(a)), 25900, 0.03 * 25900);  // README: ≈ 25,900
   EXPECT_NEAR(static_cast<double>(particle_count(assembly(0.04, 0.63))), 13300, 0.03 * 13300);  // ≈ 13,300
   EXPECT_EQ(particle_count(assembly(0.002, 1e-6)), 1);  // never zero
 }
@@ -118,7 +118,7 @@ TEST(PackGeometry, EverySphereInsideTheAssembly) {
 TEST(PackGeometry, OverlapBelowAimAndReportedExactly) {
   for (const Packing* p : {&dense(), &loose()}) {
     const double brute = brute_max_overlap(*p);
-    EXPECT_LE(brute, 1e-4 * 1.15e-3);  // aim of issue 2 (the limit is 1e-2 r_min)
+    EXPECT_LE(brute, 1e-4 * 1.15e-3);  // the aim of docs/tools/pack.md (the limit is 1e-2 r_min)
     EXPECT_DOUBLE_EQ(p->stats.max_overlap, std::max(0.0, brute));
     EXPECT_DOUBLE_EQ(p->stats.max_overlap_ratio, p->stats.max_overlap / 1.15e-3);
   }

@@ -1,4 +1,4 @@
-// Paper-size packs (label "slow"; ctest -L slow): the acceptance figures of issue 2 on the shipped
+// Paper-size packs (label "slow"; ctest -L slow): the figures docs/tools/pack.md promises on the shipped
 // scenes `paper-80mm` (≈ 13,300 spheres) and `paper` (≈ 25,900), both at solid fraction 0.63.
 #include <gtest/gtest.h>
 
@@ -49,6 +49,6 @@ void check_scene(const std::string& name, double expected_count, double bonds_lo
 }
 }  // namespace
 
-// Issue 2: bonds per particle 3.9–4.6 at φ 0.63 (the paper's 3.50 is not reachable with η = 1.1).
+// Bonds per particle 3.9–4.6 at φ 0.63 (the paper's 3.50 is not reachable with η = 1.1).
 TEST(SlowPack, Paper80mm) { check_scene("paper-80mm", 13300, 3.9, 4.6); }
 TEST(SlowPack, Paper) { check_scene("paper", 25900, 3.9, 4.6); }

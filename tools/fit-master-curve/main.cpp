@@ -1,5 +1,5 @@
 // fit-master-curve: the Vogel–Peukert breakage master curve (Eq. 26) of the equivalent velocity
-// (Eq. 25) from many psd.json files (DESIGN §2, §4; docs/tools/fit-master-curve.md).
+// (Eq. 25) from many psd.json files (docs/tools/fit-master-curve.md, docs/physics.md).
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
   app.add_option("--max-iterations", solver.max_iterations, "Iteration limit of each least-squares fit")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  tool.name_parameter("fixed_psi", "--fix-psi");
 
   return tool.run(argc, argv, [&] {
     const auto start = std::chrono::steady_clock::now();

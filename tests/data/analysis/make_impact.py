@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Writes a hand-built impact.h5 (the contract of DESIGN §2) for tests/tools/analysis.sh.
+"""Writes a hand-built impact.h5 (the contract of docs/file-formats.md) for tests/tools/analysis.sh.
 
 12 spheres of radius 1 mm and mass 1 kg. At t = 0 a 3×2×2 block at spacing 2r; finally a 2×2
 square (particles 0–3), a pair (4–5) and six singletons. 11 bonds, 6 broken: 3 tension,

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Writes synthetic psd.json files (DESIGN §2) for fit-master-curve: breakage ratios from the
+"""Writes synthetic psd.json files (docs/file-formats.md) for fit-master-curve: breakage ratios from the
 Vogel–Peukert model (Eq. 26) at the equivalent velocity (Eq. 25) of Wang, Ge & Chen (2022), an
 independent implementation of the model in the C++ library (stdlib only).
 

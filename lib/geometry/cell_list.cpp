@@ -1,7 +1,8 @@
-#include "sim/neighbors.hpp"
+#include "geometry/cell_list.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 namespace dembreak {

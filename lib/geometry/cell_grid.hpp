@@ -1,7 +1,9 @@
 #pragma once
-// A uniform cell list over an axis-aligned cube (the bounding box of the assembly sphere): pairs
-// closer than a cutoff in O(N) for bounded density (cell side >= cutoff, half stencil of 13 neighbour cells).
-// Used by `bond` and by the packer (neighbour lists, final overlap check).
+// A dense uniform cell grid over a fixed axis-aligned cube (the bounding box of the assembly
+// sphere): pairs closer than a cutoff in O(N) for bounded density (cell side >= cutoff, half
+// stencil of 13 neighbour cells). For points that stay in a known box: the packer (neighbour
+// lists, final overlap check) and `bond`. The engine's moving body uses geometry/cell_list.hpp
+// (docs/architecture.md, "Components").
 #include <algorithm>
 #include <cmath>
 #include <cstdint>

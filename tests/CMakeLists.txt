@@ -60,3 +60,16 @@ add_test(NAME architecture:include-graph COMMAND python3 ${PROJECT_SOURCE_DIR}/s
 add_test(NAME architecture:include-graph-self-test
          COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/include-graph --self-test ${PROJECT_SOURCE_DIR})
 set_tests_properties(architecture:include-graph architecture:include-graph-self-test PROPERTIES LABELS architecture)
+
+# Reference data per force law (tests/reference/README.md): one JSON per law, one CTest test per
+# file named after its law (bond:ebpm, contact:hertz-mindlin, plate:hertz-mindlin).
+add_executable(reference_runner reference/runner.cpp)
+target_link_libraries(reference_runner PRIVATE dembreak::physics nlohmann_json::nlohmann_json)
+set_target_properties(reference_runner PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+file(GLOB reference_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/reference/*.json)
+foreach(file ${reference_files})
+  file(READ ${file} text)
+  string(JSON law GET "${text}" law)
+  add_test(NAME ${law} COMMAND reference_runner ${file})
+  set_tests_properties(${law} PROPERTIES LABELS reference)
+endforeach()

@@ -35,6 +35,15 @@ double require_attr(const H5Reader& in, const std::string& name) {
   return *v;
 }
 
+/// A 1-D `dataset` with one entry per item of the upstream file (`count` `items` in `upstream`).
+void require_length(const H5Reader& in, const std::string& dataset, std::int64_t count, const std::string& upstream,
+                    const std::string& items, const std::string& hint) {
+  const auto shape = in.shape(dataset);
+  if (shape.size() != 1 || static_cast<std::int64_t>(shape[0]) != count)
+    throw InputError(where(in, dataset) + ": has " + (shape.empty() ? std::string("no") : std::to_string(shape[0])) +
+                     " entries but " + upstream + " has " + std::to_string(count) + " " + items + " (" + hint + ")");
+}
+
 /// The upstream digest recorded in `in` must match the one recomputed from the upstream file.
 void check_digest(const H5Reader& in, const std::string& attr, const std::string& expected, const std::string& upstream) {
   if (const auto got = in.attr_string(attr); got && *got != expected)
@@ -135,10 +144,7 @@ FragmentsData read_fragments(const H5Reader& in, const ImpactState& impact) {
   FragmentsData f;
   f.path = in.path();
   const auto n = static_cast<std::int64_t>(impact.particle_count());
-  const auto nf = in.shape("/particles/fragment");
-  if (nf.size() != 1 || static_cast<std::int64_t>(nf[0]) != n)
-    throw InputError(where(in, "/particles/fragment") + ": has " + (nf.empty() ? std::string("no") : std::to_string(nf[0])) +
-                     " entries but " + impact.path + " has " + std::to_string(n) + " particles (fragments of a different impact file?)");
+  require_length(in, "/particles/fragment", n, impact.path, "particles", "fragments of a different impact file?");
   check_digest(in, "impact_digest", impact.digest, "impact file " + impact.path);
   f.fragment = in.read_int("/particles/fragment", n);
   f.mass = in.read_f64("/fragments/mass");
@@ -167,11 +173,7 @@ SizesData read_sizes(const H5Reader& in, const FragmentsData& fragments, const I
   SizesData s;
   s.path = in.path();
   const auto count = static_cast<std::int64_t>(fragments.count());
-  const auto shape = in.shape("/sizes/D2");
-  if (shape.size() != 1 || static_cast<std::int64_t>(shape[0]) != count)
-    throw InputError(where(in, "/sizes/D2") + ": has " + (shape.empty() ? std::string("no") : std::to_string(shape[0])) +
-                     " entries but " + fragments.path + " has " + std::to_string(count) +
-                     " fragments (sizes of a different fragments file?)");
+  require_length(in, "/sizes/D2", count, fragments.path, "fragments", "sizes of a different fragments file?");
   check_digest(in, "impact_digest", impact.digest, "impact file " + impact.path);
   check_digest(in, "fragments_digest", fragments.digest, "fragments file " + fragments.path);
   s.semi_axes = in.read_vec3("/sizes/semi_axes", count);

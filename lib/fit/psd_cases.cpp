@@ -73,25 +73,22 @@ PsdInputs read_psd_files(const std::vector<std::string>& paths, std::optional<do
     throw ParameterError("impact_number", "k: must be an integer >= 1, got " + num(*impact_number_override));
   PsdInputs in;
   std::string size_from, k_from;
+  // Every input must agree with the first on a constant of Eq. 26 (x or k).
+  auto agree = [](double& value, std::string& from, double got, const std::string& path, const char* key,
+                  const char* unit, const char* what) {
+    if (from.empty()) {
+      value = got, from = path;
+    } else if (!same(value, got)) {
+      throw InputError(path + ": " + key + ": " + num(got) + unit + " differs from " + num(value) + unit + " in " + from +
+                       "; Eq. 26 needs one " + what + " for all cases to fit them together");
+    }
+  };
   for (const auto& path : paths) {
     const PsdCase c = case_from_psd(read_json(path), path, !size_override, !impact_number_override);
     in.cases.push_back(c.impact);
-    if (!size_override) {
-      if (size_from.empty()) {
-        in.size = *c.particle_size, size_from = path;
-      } else if (!same(in.size, *c.particle_size)) {
-        throw InputError(path + ": particle_size: " + num(*c.particle_size) + " m differs from " + num(in.size) +
-                         " m in " + size_from + "; Eq. 26 needs one size x: give one size for all cases to fit them together");
-      }
-    }
-    if (!impact_number_override) {
-      if (k_from.empty()) {
-        in.impact_number = *c.impact_number, k_from = path;
-      } else if (!same(in.impact_number, *c.impact_number)) {
-        throw InputError(path + ": impact_number: " + num(*c.impact_number) + " differs from " + num(in.impact_number) +
-                         " in " + k_from + "; Eq. 26 needs one k: give one impact number for all cases to fit them together");
-      }
-    }
+    if (!size_override) agree(in.size, size_from, *c.particle_size, path, "particle_size", " m", "size x: give one size");
+    if (!impact_number_override)
+      agree(in.impact_number, k_from, *c.impact_number, path, "impact_number", "", "k: give one impact number");
   }
   if (size_override) in.size = *size_override;
   if (impact_number_override) in.impact_number = *impact_number_override;

@@ -241,25 +241,22 @@ void H5Writer::attr(const std::string& name, const std::string& value, const std
 }
 
 void H5Writer::attr(const std::string& name, double value, const std::string& object) {
-  Handle space{H5Screate(H5S_SCALAR), H5Sclose};
-  if (H5Aexists_by_name(file_, object.c_str(), name.c_str(), H5P_DEFAULT) > 0)
-    H5Adelete_by_name(file_, object.c_str(), name.c_str(), H5P_DEFAULT);
-  Handle a{H5Acreate_by_name(file_, object.c_str(), name.c_str(), H5T_IEEE_F64LE, space.id, H5P_DEFAULT,
-                             H5P_DEFAULT, H5P_DEFAULT),
-           H5Aclose};
-  if (a.id < 0 || H5Awrite(a.id, H5T_NATIVE_DOUBLE, &value) < 0)
-    throw RunError(out_.target() + ": cannot write attribute " + name);
+  write_scalar_attr(name, object, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &value);
 }
 
 void H5Writer::attr(const std::string& name, std::int64_t value, const std::string& object) {
+  write_scalar_attr(name, object, H5T_STD_I64LE, H5T_NATIVE_INT64, &value);
+}
+
+void H5Writer::write_scalar_attr(const std::string& name, const std::string& object, hid_t file_type, hid_t mem_type,
+                                 const void* value) {
   Handle space{H5Screate(H5S_SCALAR), H5Sclose};
   if (H5Aexists_by_name(file_, object.c_str(), name.c_str(), H5P_DEFAULT) > 0)
     H5Adelete_by_name(file_, object.c_str(), name.c_str(), H5P_DEFAULT);
-  Handle a{H5Acreate_by_name(file_, object.c_str(), name.c_str(), H5T_STD_I64LE, space.id, H5P_DEFAULT,
-                             H5P_DEFAULT, H5P_DEFAULT),
+  Handle a{H5Acreate_by_name(file_, object.c_str(), name.c_str(), file_type, space.id, H5P_DEFAULT, H5P_DEFAULT,
+                             H5P_DEFAULT),
            H5Aclose};
-  if (a.id < 0 || H5Awrite(a.id, H5T_NATIVE_INT64, &value) < 0)
-    throw RunError(out_.target() + ": cannot write attribute " + name);
+  if (a.id < 0 || H5Awrite(a.id, mem_type, value) < 0) throw RunError(out_.target() + ": cannot write attribute " + name);
 }
 
 void H5Writer::commit() {

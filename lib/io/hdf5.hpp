@@ -77,6 +77,8 @@ class H5Writer {
  private:
   void write_raw(const std::string& dataset, hid_t mem_type, hid_t file_type, const void* data,
                  const std::vector<hsize_t>& dims);
+  void write_scalar_attr(const std::string& name, const std::string& object, hid_t file_type, hid_t mem_type,
+                         const void* value);
   AtomicFile out_;
   hid_t file_ = -1;
 };

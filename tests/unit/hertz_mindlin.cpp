@@ -36,8 +36,8 @@ hm::Pair sphere_pair(double restitution) {
 }
 
 /// One normal impact at v0 under the law's normal force, integrated with GSL rk8pd (relative and
-/// absolute tolerances 1e-12 on δ, v; a step of at most t_c/2000 so the exit is located to
-/// ~1e-6 t_c and refined by linear interpolation): returns {outgoing speed / v0, contact time}.
+/// absolute tolerances 1e-12 on δ, v), sampled every t_c/2000; the exit (δ = 0) is located by
+/// linear interpolation between samples. Returns {outgoing speed / v0, contact time}.
 struct Impact {
   double restitution, duration;
 };
@@ -132,24 +132,26 @@ TEST(HertzMindlin, TangentialStiffnessIsMindlins) {
 
 TEST(HertzMindlin, ElasticImpactLastsJohnsonsDuration) {
   // e = 1: the duration of a Hertz impact, t = 2.868 (m*²/(R* E*² v))^{1/5} (Johnson Eq. 11.24;
-  // 2.868 is the integral's value to four digits, so 2e-4 relative), and the sphere leaves at v0.
+  // 2.868 is the integral's value to four digits, so 2e-4 relative; measured 9.3e-5), and the
+  // sphere leaves at v0.
   const hm::Pair p = sphere_pair(1.0);
   for (double v0 : {0.1, 10.0, 60.0}) {
     const Impact i = normal_impact(p, v0);
     const double tc = 2.868 * std::pow(p.m_star * p.m_star / (p.R_star * p.E_star * p.E_star * v0), 0.2);
     EXPECT_NEAR(i.duration, tc, 2e-4 * tc) << v0;
-    EXPECT_NEAR(i.restitution, 1.0, 1e-6) << v0;  // the ODE's tolerance and the exit interpolation
+    EXPECT_NEAR(i.restitution, 1.0, 1e-8) << v0;  // measured 5e-10: the exit interpolation
   }
 }
 
 TEST(HertzMindlin, DampedImpactReboundsWithTheRestitution) {
   // The unclipped EDEM damping gives the rebound speed e v0 at every impact speed (Antypov &
-  // Elliott 2011); integrated here with GSL, independent of any engine. The tolerance is the
-  // ODE's plus the exit interpolation (1e-6 at the step t_c/2000).
+  // Elliott 2011); integrated here with GSL, independent of any engine. Measured within 3e-6 of e
+  // (the linear interpolation of the exit between samples t_c/2000 apart, where the damping still
+  // acts); 2e-5 bounds it.
   for (double e : {0.3, 0.7, 0.9}) {
     for (double v0 : {0.5, 20.0}) {
       const Impact i = normal_impact(sphere_pair(e), v0);
-      EXPECT_NEAR(i.restitution, e, 1e-4) << e << " " << v0;
+      EXPECT_NEAR(i.restitution, e, 2e-5) << e << " " << v0;
     }
   }
   // Damping opposes approach: repulsion while approaching (v_n < 0), attraction while leaving.

@@ -9,5 +9,6 @@ file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/fit/plot_script.hpp
      @ONLY)
 dembreak_component(fit
   SOURCES least_squares.cpp vogel_peukert.cpp master_curve.cpp psd_cases.cpp master_curve_json.cpp plot.cpp
+          run_fit_master_curve.cpp
   DEPS dembreak::core dembreak::io GSL::gsl)
 target_include_directories(dembreak_fit PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

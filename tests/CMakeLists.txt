@@ -8,9 +8,9 @@ function(dembreak_gtest_folder folder)
     get_filename_component(stem ${src} NAME_WE)
     set(target ${folder}_${stem})
     add_executable(${target} ${src})
-    # A test links the component its file name starts with (analysis_*, pack_*, bond_*, fit_*);
+    # A test links the component its file name starts with (analysis_*, pack_*, bond_*, fit_*, geometry_*);
     # the others test the foundation and the engine (lib/sim and what it builds on).
-    string(REGEX MATCH "^(slow_)?(analysis|pack|bond|fit)_" prefix ${stem})
+    string(REGEX MATCH "^(slow_)?(analysis|pack|bond|fit|geometry)_" prefix ${stem})
     if(prefix)
       string(REGEX REPLACE "^slow_|_$" "" component ${prefix})
       set(components dembreak::${component})

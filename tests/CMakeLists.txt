@@ -8,12 +8,17 @@ function(dembreak_gtest_folder folder)
     get_filename_component(stem ${src} NAME_WE)
     set(target ${folder}_${stem})
     add_executable(${target} ${src})
-    # A test links the component its file name starts with (analysis_*, pack_*, bond_*, fit_*);
+    # A test links the component its file name starts with (analysis_*, pack_*, bond_*, fit_*, geometry_*);
     # the others test the foundation and the engine (lib/sim and what it builds on).
-    string(REGEX MATCH "^(slow_)?(analysis|pack|bond|fit)_" prefix ${stem})
+    string(REGEX MATCH "^(slow_)?(analysis|pack|bond|fit|geometry)_" prefix ${stem})
     if(prefix)
       string(REGEX REPLACE "^slow_|_$" "" component ${prefix})
       set(components dembreak::${component})
+      # pack and bond are separate components (pack must not depend on bond), but their tests bond
+      # real packings, so both link the two.
+      if(component STREQUAL "pack" OR component STREQUAL "bond")
+        set(components dembreak::pack dembreak::bond)
+      endif()
     else()
       set(components dembreak::sim)
     endif()
@@ -35,6 +40,7 @@ dembreak_gtest_folder(verification)
 
 # CLI tests from the outside (tests/tools/*.sh): input, expected output, stderr and exit status.
 file(GLOB tool_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/*.sh)
+list(FILTER tool_tests EXCLUDE REGEX "/lib\\.sh$")  # the helpers the scripts source
 foreach(script ${tool_tests})
   get_filename_component(stem ${script} NAME_WE)
   add_test(NAME tools:${stem} COMMAND bash ${script} ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
@@ -55,3 +61,23 @@ endforeach()
 # Fuzz harnesses (tests/fuzz): replayed over their seed corpora and kept findings in every build,
 # fuzzed for real with -DDEMBREAK_FUZZ=ON (label "fuzz").
 add_subdirectory(fuzz)
+
+# The include graph of lib/ against the component table of docs/architecture.md ("Components"),
+# and the check itself on a skeleton with one forbidden edge.
+add_test(NAME architecture:include-graph COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/include-graph ${PROJECT_SOURCE_DIR})
+add_test(NAME architecture:include-graph-self-test
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/include-graph --self-test ${PROJECT_SOURCE_DIR})
+set_tests_properties(architecture:include-graph architecture:include-graph-self-test PROPERTIES LABELS architecture)
+
+# Reference data per force law (tests/reference/README.md): one JSON per law, one CTest test per
+# file named after its law (bond:ebpm, contact:hertz-mindlin, plate:hertz-mindlin).
+add_executable(reference_runner reference/runner.cpp)
+target_link_libraries(reference_runner PRIVATE dembreak::physics nlohmann_json::nlohmann_json)
+set_target_properties(reference_runner PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+file(GLOB reference_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/reference/*.json)
+foreach(file ${reference_files})
+  file(READ ${file} text)
+  string(JSON law GET "${text}" law)
+  add_test(NAME ${law} COMMAND reference_runner ${file})
+  set_tests_properties(${law} PROPERTIES LABELS reference)
+endforeach()

@@ -1,5 +1,5 @@
 #pragma once
-// Damage ratio (paper Eq. 17, DESIGN §4) and bond counts by failure mode.
+// Damage ratio (paper Eq. 17, docs/physics.md) and bond counts by failure mode.
 #include <cstdint>
 #include <span>
 #include <vector>

@@ -1,4 +1,4 @@
-# The master-curve fit (DESIGN §4): Vogel–Peukert model, equivalent velocity, GSL least squares.
+# The master-curve fit (docs/physics.md, "Master curve"): Vogel–Peukert model, equivalent velocity, GSL least squares.
 # pipelines/plot_master_curve.gp is embedded into the library so that --plot needs no installed
 # script; editing it reconfigures.
 set(plot_script ${PROJECT_SOURCE_DIR}/pipelines/plot_master_curve.gp)
@@ -9,5 +9,6 @@ file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/fit/plot_script.hpp
      @ONLY)
 dembreak_component(fit
   SOURCES least_squares.cpp vogel_peukert.cpp master_curve.cpp psd_cases.cpp master_curve_json.cpp plot.cpp
+          run_fit_master_curve.cpp
   DEPS dembreak::core dembreak::io GSL::gsl)
 target_include_directories(dembreak_fit PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

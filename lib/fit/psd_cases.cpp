@@ -86,12 +86,23 @@ std::optional<std::string> scene_sha256(const nlohmann::json& psd) {
 PsdInputs read_psd_files(const std::vector<std::string>& paths, std::optional<double> size_override,
                          std::optional<double> impact_number_override) {
   if (paths.empty()) throw InputError("no psd.json files given: pass one per impact case (normal and oblique)");
-  if (size_override) require(*size_override > 0 && std::isfinite(*size_override), "--size", "x", "must be > 0 (m)", *size_override);
-  if (impact_number_override)
-    require(*impact_number_override >= 1 && std::floor(*impact_number_override) == *impact_number_override, "--impact-number",
-            "k", "must be an integer >= 1", *impact_number_override);
+  if (size_override && !(*size_override > 0 && std::isfinite(*size_override)))
+    throw ParameterError("size", "x: must be > 0 (m), got " + num(*size_override));
+  if (impact_number_override &&
+      !(*impact_number_override >= 1 && std::floor(*impact_number_override) == *impact_number_override))
+    throw ParameterError("impact_number", "k: must be an integer >= 1, got " + num(*impact_number_override));
   PsdInputs in;
   std::string size_from, k_from, scene_from, scene_sha;
+  // Every input must agree with the first on a constant of Eq. 26 (x or k).
+  auto agree = [](double& value, std::string& from, double got, const std::string& path, const char* key,
+                  const char* unit, const char* what) {
+    if (from.empty()) {
+      value = got, from = path;
+    } else if (!same(value, got)) {
+      throw InputError(path + ": " + key + ": " + num(got) + unit + " differs from " + num(value) + unit + " in " + from +
+                       "; Eq. 26 needs one " + what + " for all cases to fit them together");
+    }
+  };
   for (const auto& path : paths) {
     const auto doc = read_json(path);
     const PsdCase c = case_from_psd(doc, path, !size_override, !impact_number_override);
@@ -106,22 +117,9 @@ PsdInputs read_psd_files(const std::vector<std::string>& paths, std::optional<do
       }
     }
     in.cases.push_back(c.impact);
-    if (!size_override) {
-      if (size_from.empty()) {
-        in.size = *c.particle_size, size_from = path;
-      } else if (!same(in.size, *c.particle_size)) {
-        throw InputError(path + ": particle_size: " + num(*c.particle_size) + " m differs from " + num(in.size) +
-                         " m in " + size_from + "; Eq. 26 needs one size x: pass --size X to fit them together");
-      }
-    }
-    if (!impact_number_override) {
-      if (k_from.empty()) {
-        in.impact_number = *c.impact_number, k_from = path;
-      } else if (!same(in.impact_number, *c.impact_number)) {
-        throw InputError(path + ": impact_number: " + num(*c.impact_number) + " differs from " + num(in.impact_number) +
-                         " in " + k_from + "; Eq. 26 needs one k: pass --impact-number K to fit them together");
-      }
-    }
+    if (!size_override) agree(in.size, size_from, *c.particle_size, path, "particle_size", " m", "size x: give one size");
+    if (!impact_number_override)
+      agree(in.impact_number, k_from, *c.impact_number, path, "impact_number", "", "k: give one impact number");
   }
   if (size_override) in.size = *size_override;
   if (impact_number_override) in.impact_number = *impact_number_override;

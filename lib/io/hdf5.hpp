@@ -1,5 +1,5 @@
 #pragma once
-// A thin RAII layer over the HDF5 C API for the fixed datasets of DESIGN §2 and
+// A thin RAII layer over the HDF5 C API for the fixed datasets of
 // docs/file-formats.md. Readers name the file and dataset in every error (exit 2); writers go
 // through an AtomicFile.
 #include <hdf5.h>
@@ -85,6 +85,8 @@ class H5Writer {
  private:
   void write_raw(const std::string& dataset, hid_t mem_type, hid_t file_type, const void* data,
                  const std::vector<hsize_t>& dims);
+  void write_scalar_attr(const std::string& name, const std::string& object, hid_t file_type, hid_t mem_type,
+                         const void* value);
   AtomicFile out_;
   hid_t file_ = -1;
 };

@@ -2,12 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <numeric>
 
 #include "core/errors.hpp"
 #include "core/format.hpp"
-#include "bond/cell_grid.hpp"
+#include "geometry/cell_grid.hpp"
 #include "pack/container.hpp"
 #include "pack/soft_spheres.hpp"
 
@@ -18,13 +17,6 @@ namespace {
 double mean_cube(double a, double b) {
   if (b <= a) return a * a * a;
   return (std::pow(b, 4) - std::pow(a, 4)) / (4 * (b - a));
-}
-
-/// Two significant digits for progress and error text ("0.015").
-std::string two_digits(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.2g", x);
-  return buf;
 }
 
 std::uint64_t spread_bits(std::uint64_t v) {  // 21 bits → every third bit of 63
@@ -128,7 +120,7 @@ Packing pack_spheres(const AssemblyParams& a, std::uint64_t seed, const Progress
     const double phi = phi0 + (phi1 - phi0) * (k + 1) / opt.growth_stages;
     sys.set_scale(std::cbrt(phi / a.solid_fraction));
     sys.relax(opt.stage_iterations, goal);
-    report(0.1 * (k + 1) / opt.growth_stages, "growing, solid fraction " + two_digits(phi));
+    report(0.1 * (k + 1) / opt.growth_stages, "growing, solid fraction " + sig(phi, 2));
   }
   const double s1 = std::cbrt(phi1 / a.solid_fraction);
 
@@ -150,10 +142,10 @@ Packing pack_spheres(const AssemblyParams& a, std::uint64_t seed, const Progress
     while (done < opt.final_iterations && sys.relax(std::min<std::int64_t>(2000, opt.final_iterations - done), goal) > goal) {
       done += 2000;
       report(0.7 + 0.3 * static_cast<double>(done) / static_cast<double>(opt.final_iterations),
-             "minimising, largest overlap " + two_digits(sys.max_overlap() * unit / a.particle_radius_min) + " r_min");
+             "minimising, largest overlap " + sig(sys.max_overlap() * unit / a.particle_radius_min, 2) + " r_min");
     }
     if (sys.max_overlap() <= aim || attempt + 1 >= opt.max_attempts) break;
-    report(0.1, "jammed with overlap " + two_digits(sys.max_overlap() * unit / a.particle_radius_min) +
+    report(0.1, "jammed with overlap " + sig(sys.max_overlap() * unit / a.particle_radius_min, 2) +
                     " r_min; compressing again, slower");
   }
   sys.confine();
@@ -183,8 +175,8 @@ Packing pack_spheres(const AssemblyParams& a, std::uint64_t seed, const Progress
   report(1.0, "done");
   if (st.max_overlap_ratio > opt.overlap_limit)
     throw RunError(origin + ": assembly.solid_fraction: the spheres jammed before reaching " + num(a.solid_fraction) +
-                   ": largest overlap " + two_digits(st.max_overlap_ratio) + " r_min is above the limit " +
-                   num(opt.overlap_limit) + " r_min; lower the solid fraction or try another --seed");
+                   ": largest overlap " + sig(st.max_overlap_ratio, 2) + " r_min is above the limit " +
+                   num(opt.overlap_limit) + " r_min; lower the solid fraction or try another seed");
   return out;
 }
 

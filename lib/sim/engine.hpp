@@ -29,7 +29,7 @@
 #include "sim/abort_policy.hpp"
 #include "sim/bond_kernel.hpp"
 #include "sim/model.hpp"
-#include "sim/neighbors.hpp"
+#include "geometry/cell_list.hpp"
 #include "sim/wall.hpp"
 #include "io/hdf5.hpp"
 

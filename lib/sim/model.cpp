@@ -6,6 +6,7 @@
 
 #include "core/errors.hpp"
 #include "core/rng.hpp"
+#include "core/sphere.hpp"
 
 namespace dembreak {
 
@@ -21,8 +22,8 @@ Particles make_particles(const Assembly& a, double density) {
   p.inertia.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double r = a.radius[i];
-    p.mass[i] = 4.0 / 3.0 * std::numbers::pi * r * r * r * density;
-    p.inertia[i] = 0.4 * p.mass[i] * r * r;
+    p.mass[i] = sphere_mass(r, density);
+    p.inertia[i] = sphere_inertia(p.mass[i], r);
   }
   return p;
 }

@@ -5,6 +5,7 @@
 #include "analysis/runs.hpp"
 #include "analysis/strength.hpp"
 #include "cli/tool.hpp"
+#include "core/format.hpp"
 
 int main(int argc, char** argv) {
   using namespace dembreak;

@@ -181,10 +181,10 @@ add("scene_inf_string", "scene", "numerics.end_time: must be a number",
 # packing.h5, read by bond.
 hdf5_generic("packing", "packing", "sizes.h5", "is a sizes.h5 (written by fit-ellipsoid), not a packing.h5 from pack")
 nan_cases("packing", "packing", [
-    ("/particles/position", 4, NAN, "/particles/position: must be finite, got nan at row 1"),
-    ("/particles/position", 0, INF, "/particles/position: must be finite, got inf at row 0"),
-    ("/particles/radius", 3, NAN, "/particles/radius: must be finite and > 0, got nan at index 3"),
-    ("/particles/radius", 0, -INF, "/particles/radius: must be finite and > 0, got -inf at index 0"),
+    ("/particles/position", 4, NAN, "dataset /particles/position: row 1: must be finite, got ("),
+    ("/particles/position", 0, INF, "dataset /particles/position: row 0: must be finite, got (inf"),
+    ("/particles/radius", 3, NAN, "dataset /particles/radius: entry 3: must be finite and > 0, got nan"),
+    ("/particles/radius", 0, -INF, "dataset /particles/radius: entry 0: must be finite and > 0, got -inf"),
     ("/particles/mass", 2, NAN, "/particles/mass: must be finite and > 0, got nan at index 2")])
 empty_cases("packing", "packing", [("/particles/position", "/particles/position: holds no particles")])
 
@@ -192,10 +192,10 @@ empty_cases("packing", "packing", [("/particles/position", "/particles/position:
 hdf5_generic("assembly", "assembly", "fragments.h5",
              "is a fragments.h5 (written by label-fragments), not an assembly.h5 from bond (or a packing.h5 from pack)")
 nan_cases("assembly", "assembly", [
-    ("/particles/position", 7, NAN, "dataset /particles/position: row 2 is not finite, got ("),
-    ("/particles/radius", 1, INF, "dataset /particles/radius: entry 1 must be > 0, got inf"),
-    ("/bonds/radius", 5, NAN, "dataset /bonds/radius: entry 5 must be > 0, got nan"),
-    ("/bonds/length", 2, INF, "dataset /bonds/length: entry 2 must be > 0, got inf")])
+    ("/particles/position", 7, NAN, "dataset /particles/position: row 2: must be finite, got ("),
+    ("/particles/radius", 1, INF, "dataset /particles/radius: entry 1: must be finite and > 0, got inf"),
+    ("/bonds/radius", 5, NAN, "dataset /bonds/radius: entry 5: must be finite and > 0, got nan"),
+    ("/bonds/length", 2, INF, "dataset /bonds/length: entry 2: must be finite and > 0, got inf")])
 empty_cases("assembly", "assembly", [("/particles/position", "/particles/position: holds no particles"),
                                      ("/bonds/radius", "dataset /bonds/radius: must have")])
 
@@ -205,11 +205,11 @@ hdf5_generic("impact", "impact", "fragments.h5",
 add("impact_is_assembly", "impact-fit", "is an assembly.h5 (written by bond), not an impact.h5 from simulate",
     replaced_by("assembly.h5"))
 nan_cases("impact", "impact", [
-    ("/particles/position", 5, NAN, "dataset /particles/position: row 1 must be finite, got (0.002, 0, nan)"),
-    ("/particles/radius", 2, NAN, "dataset /particles/radius: entry 2 must be finite and > 0, got nan"),
-    ("/particles/mass", 7, INF, "dataset /particles/mass: entry 7 must be finite and > 0, got inf"),
-    ("/bonds/intact", 0, 7, "dataset /bonds/intact: entry 0 must be 0 or 1, got 7")])
-nan_cases("impact", "impact-fit", [("/initial/position", 3, NAN, "dataset /initial/position: row 1 must be finite, got (nan, -0.001, 0.001)")])
+    ("/particles/position", 5, NAN, "dataset /particles/position: row 1: must be finite, got (0.002, 0, nan)"),
+    ("/particles/radius", 2, NAN, "dataset /particles/radius: entry 2: must be finite and > 0, got nan"),
+    ("/particles/mass", 7, INF, "dataset /particles/mass: entry 7: must be finite and > 0, got inf"),
+    ("/bonds/intact", 0, 7, "dataset /bonds/intact: entry 0: must be 0 or 1, got 7")])
+nan_cases("impact", "impact-fit", [("/initial/position", 3, NAN, "dataset /initial/position: row 1: must be finite, got (nan, -0.001, 0.001)")])
 empty_cases("impact", "impact", [("/particles/position", "dataset /particles/radius: must have 0 entries, has 12"),
                                  ("/bonds/intact", "dataset /bonds/intact: must have 11 rows, has 0")])
 
@@ -218,17 +218,17 @@ hdf5_generic("fragments", "fragments", "sizes.h5",
              "is a sizes.h5 (written by fit-ellipsoid), not a fragments.h5 from label-fragments")
 nan_cases("fragments", "fragments", [
     ("/fragments/mass", 0, NAN, "dataset /fragments/mass: fragment 0 has mass nan but 4 in"),
-    ("/particles/fragment", 0, 99, "dataset /particles/fragment: entry 0 must be in [0, 8), got 99")])
+    ("/particles/fragment", 0, 99, "dataset /particles/fragment: entry 0: must be a fragment id in [0, 8), got 99")])
 empty_cases("fragments", "fragments-psd", [("/particles/fragment", "dataset /particles/fragment: has 0 entries but")])
 
 # sizes.h5, read by size-distribution.
 hdf5_generic("sizes", "sizes", "fragments.h5",
              "is a fragments.h5 (written by label-fragments), not a sizes.h5 from fit-ellipsoid")
 nan_cases("sizes", "sizes", [
-    ("/sizes/D2", 1, NAN, "dataset /sizes/D2: entry 1 must be finite and > 0, got nan"),
-    ("/sizes/D1", 1, INF, "dataset /sizes/D1: entry 1 must be finite and > 0, got inf"),
+    ("/sizes/D2", 1, NAN, "dataset /sizes/D2: entry 1: must be finite and > 0, got nan"),
+    ("/sizes/D1", 1, INF, "dataset /sizes/D1: entry 1: must be finite and > 0, got inf"),
     ("/sizes/mass", 4, NAN, "dataset /sizes/mass: fragment 4 has mass nan but 1 in"),
-    ("/sizes/semi_axes", 0, NAN, "dataset /sizes/semi_axes: row 0 must be finite, got (nan,")])
+    ("/sizes/semi_axes", 0, NAN, "dataset /sizes/semi_axes: row 0: must be finite, got (nan,")])
 add("sizes_l0_nan", "sizes", "attribute l0: must be > 0, got nan", copy_then("sizes", attr("l0", np.nan)))
 empty_cases("sizes", "sizes", [("/sizes/D2", "dataset /sizes/D2: has 0 entries but")])
 

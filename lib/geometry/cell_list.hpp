@@ -1,6 +1,8 @@
 #pragma once
-// Pair search with a sorted cell list (O(N log N) build, cells of size ≥ the largest cutoff), for
-// the simulation's Verlet list and the input overlap check.
+// A sparse cell list: cell keys over the points' own bounding box, sorted (O(N log N) build, cells
+// of size ≥ the largest cutoff), searched by binary search. For points that move without bound (the
+// simulated body drifts along and towards the plate, fragments fly apart): the engine's Verlet list
+// and the assembly reader's overlap check. Static points in a known box use geometry/cell_grid.hpp.
 #include <cstdint>
 #include <functional>
 #include <vector>

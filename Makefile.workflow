@@ -1,9 +1,12 @@
-# dembreak's reproducible DAG (DESIGN §1, §2). Usage:
+# dembreak's reproducible DAG (docs/workflow.md; docs/architecture.md, "Data path of each tool").
+# Usage:
 #   make -f Makefile.workflow              # install what is missing, build, run the demo end to end
 #   make -f Makefile.workflow -j2          # the same, two impact cases at a time
 #   make -f Makefile.workflow test         # install, build, run the test suite (what CI runs)
 #   make -f Makefile.workflow SCENE=paper-80mm
+#   make -f Makefile.workflow SEEDS="1 2 3"  # one body per seed, statistics over the seeds
 #   make -f Makefile.workflow case V=40 A=60
+#   make -f Makefile.workflow slurm SEEDS="1 2 3"  # the sweep as SLURM jobs (docs/cluster.md)
 # Targets, variables and the results layout: docs/workflow.md. Every output is written atomically
 # by its tool, so an interrupted run resumes where it stopped.
 
@@ -16,7 +19,21 @@ LAUNCH  ?=
 JOBS    ?= 2
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release $(if $(CI),-DDEMBREAK_WERROR=ON,)
 
-.PHONY: all build deps test test-slow asan clean pipeline sweep figures report case master-curve
+# SEEDS (docs/workflow.md, "Seeds"): distinct positive integers; checked here, before any build.
+ifneq ($(origin SEEDS),undefined)
+ifeq ($(strip $(SEEDS)),)
+$(error SEEDS: empty: give one or more positive integers, e.g. SEEDS="1 2 3", or leave SEEDS out for the scene's own seed)
+endif
+seeds_bad := $(shell printf '%s\n' $(SEEDS) | grep -Evx '[1-9][0-9]{0,17}')
+ifneq ($(strip $(seeds_bad)),)
+$(error SEEDS: must be positive integers (1 to 18 digits, no sign or leading zero), got "$(SEEDS)": not one: $(strip $(seeds_bad)))
+endif
+ifneq ($(words $(SEEDS)),$(words $(sort $(SEEDS))))
+$(error SEEDS: a seed is given twice, got "$(SEEDS)")
+endif
+endif
+
+.PHONY: all build deps test test-slow test-slurm asan clean pipeline sweep figures report case master-curve slurm
 .DELETE_ON_ERROR:
 
 # The DAG targets first build the tools, then run the DAG in a second make, so that the DAG sees
@@ -35,8 +52,13 @@ deps:
 	@scripts/install-deps
 
 # The tools are part of the DAG: cmake only relinks what changed, so their mtimes drive reruns.
+# cmake is (re)configured when there is no cache yet or when a -DKEY=VALUE of CMAKE_FLAGS differs
+# from the cached value, so CI's -DDEMBREAK_WERROR=ON also applies to an existing build folder.
 build: deps
-	@test -f $(BUILD)/CMakeCache.txt || cmake -S . -B $(BUILD) $(CMAKE_FLAGS) >/dev/null
+	@need=; test -f $(BUILD)/CMakeCache.txt || need=1; \
+	for f in $(CMAKE_FLAGS); do case $$f in -D*=*) kv=$${f#-D}; k=$${kv%%=*}; k=$${k%%:*}; v=$${kv#*=}; \
+	  [ -n "$$need" ] || grep -qx "$$k:[A-Z]*=$$v" $(BUILD)/CMakeCache.txt || need=1;; esac; done; \
+	if [ -n "$$need" ]; then cmake -S . -B $(BUILD) $(CMAKE_FLAGS) >/dev/null || exit 1; fi
 	@cmake --build $(BUILD) -j$(JOBS) >$(BUILD)/build.log 2>&1 || { cat $(BUILD)/build.log; echo "build failed (log: $(BUILD)/build.log)" >&2; exit 1; }
 	@grep -E 'warning:' $(BUILD)/build.log || true
 

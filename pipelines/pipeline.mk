@@ -1,10 +1,13 @@
 # The DAG of files (docs/workflow.md), included by Makefile.workflow, which sets SCENE, SCENE_FILE,
-# RESULTS, BIN and LAUNCH. scene → packing.h5 → assembly.h5 → per case (v<V>_a<A>/):
-# impact.h5 → fragments.h5 → sizes.h5 → psd.json; all psd.json → master-curve.json; → figures/ →
-# report.md. Every output depends on the scene file and on the binary of the tool that makes it,
-# so editing the scene or rebuilding a tool reruns exactly what it affects. The tools write
-# atomically (temporary file renamed on success), so a failed or killed step leaves no target and
-# the next make resumes there.
+# RESULTS, BIN, LAUNCH and SEEDS. One body per seed (docs/workflow.md, "Seeds"): scene →
+# packing.h5 → assembly.h5 → per case (v<V>_a<A>/): impact.h5 → fragments.h5 → sizes.h5 →
+# psd.json. The scene's own seed (assembly.seed) has its body at the top of $(RESULTS), every other
+# seed S under $(RESULTS)/seed<S>/ with the same layout. All psd.json of all seeds →
+# statistics.json (per-case statistics over the seeds, the master curve of every run with
+# master-curve.json, its intervals over the seeds) → figures/ → report.md. Every output depends on
+# the scene file and on the binary of the tool that makes it, so editing the scene or rebuilding a
+# tool reruns exactly what it affects. The tools write atomically (temporary file renamed on
+# success), so a failed or killed step leaves no target and the next make resumes there.
 
 PY    := /usr/bin/python3
 PIPE  := pipelines
@@ -24,15 +27,46 @@ ifneq ($(.SHELLSTATUS),0)
 $(error cannot read the sweep of $(SCENE_FILE) (see above))
 endif
 NORMAL_CASES := $(shell $(PY) $(PIPE)/sweep.py $(SCENE_FILE) --steepest)
+SCENE_SEED := $(shell $(PY) $(PIPE)/sweep.py $(SCENE_FILE) --scene-seed)
+ifneq ($(.SHELLSTATUS),0)
+$(error cannot read assembly.seed of $(SCENE_FILE) (see above))
+endif
 endif
 
-case_files = $(foreach c,$(1),$(addprefix $(RESULTS)/$(c)/,impact.h5 fragments.h5 sizes.h5 psd.json))
-IMPACTS := $(CASES:%=$(RESULTS)/%/impact.h5)
-PSDS    := $(CASES:%=$(RESULTS)/%/psd.json)
+# --- seeds: one body (packing and bonds) per seed, every case on every body ---------------------
+# SEEDS (checked in Makefile.workflow: distinct positive integers) defaults to the scene's own
+# seed, whose body stays at the top of $(RESULTS) as without seeds; seed S ≠ assembly.seed lives in
+# $(RESULTS)/seed<S>/ and its tools get --set assembly.seed=S (the packing and the strength scatter
+# of docs/scene.md both follow it). Sorted numerically, so the order given does not matter.
+SEEDS ?= $(SCENE_SEED)
+SEEDS_SORTED := $(if $(RUNS_DAG),$(shell printf '%s\n' $(SEEDS) | sort -n))
+seed_dir = $(if $(filter $(SCENE_SEED),$(1)),$(RESULTS),$(RESULTS)/seed$(1))
+seed_set = $(if $(filter $(SCENE_SEED),$(1)),,--set assembly.seed=$(1))
+BODIES := $(foreach s,$(SEEDS_SORTED),$(call seed_dir,$(s)))
+# Figs 5 and 17 (one curve per case, not a statistic) show one body: the scene's seed when it is
+# among SEEDS, else the smallest seed.
+FIRST_BODY := $(call seed_dir,$(if $(filter $(SCENE_SEED),$(SEEDS_SORTED)),$(SCENE_SEED),$(firstword $(SEEDS_SORTED))))
+runs_of = $(foreach c,$(CASES),$(1)/$(c))
+RUNS := $(foreach b,$(BODIES),$(call runs_of,$(b)))
+
+# The seed set as a file: the statistics, figures and report depend on it, so that changing SEEDS
+# (adding or dropping a seed whose runs are already done) redoes them. Written at parse time, and
+# only when it differs, so an unchanged SEEDS leaves everything up to date.
+SEEDS_STAMP := $(RESULTS)/seeds.txt
+ifneq ($(RUNS_DAG),)
+ifneq ($(file < $(SEEDS_STAMP)),$(strip $(SEEDS_SORTED)))
+$(shell mkdir -p $(RESULTS))
+$(file > $(SEEDS_STAMP),$(strip $(SEEDS_SORTED)))
+endif
+endif
+
+case_files = $(foreach r,$(1),$(addprefix $(r)/,impact.h5 fragments.h5 sizes.h5 psd.json))
+PSDS    := $(RUNS:%=%/psd.json)
 
 # Threads per simulate: the cores divided among the cases make runs at once (-jN: nproc / N, at
 # least 1; -j without a limit: 1; no -j: all cores). MAKEFLAGS holds -jN only at recipe time, so
-# this is expanded there. Results do not depend on it (DESIGN §2), so it is not a prerequisite.
+# this is expanded there. Results do not depend on it (docs/architecture.md, "Conventions":
+# determinism), so it is not a prerequisite.
 NPROC := $(shell nproc 2>/dev/null || echo 1)
 THREADS ?= $(shell j='$(patsubst -j%,%,$(filter -j%,$(MAKEFLAGS)))'; \
   if [ -n '$(filter -j,$(MAKEFLAGS))' ]; then echo 1; \
@@ -42,16 +76,16 @@ THREADS ?= $(shell j='$(patsubst -j%,%,$(filter -j%,$(MAKEFLAGS)))'; \
 .PHONY: dag-all dag-sweep dag-master-curve dag-figures dag-report dag-case
 
 dag-all: dag-report
-dag-sweep: $(call case_files,$(CASES))
-dag-master-curve: $(RESULTS)/master-curve.json
+dag-sweep: $(call case_files,$(RUNS))
+dag-master-curve: $(RESULTS)/statistics.json
 dag-report: $(RESULTS)/report.md
 
-# One case, in or outside the scene's sweep: make -f Makefile.workflow case V=40 A=60.
+# One case, in or outside the scene's sweep, on every body: make -f Makefile.workflow case V=40 A=60.
 ifneq ($(filter dag-case,$(MAKECMDGOALS))$(if $(filter command line,$(origin BIN)),$(filter case,$(MAKECMDGOALS))),)
 ifeq ($(and $(V),$(A)),)
 $(error case: give the impact speed and angle, e.g. make -f Makefile.workflow case V=40 A=60)
 endif
-dag-case: $(call case_files,v$(V)_a$(A))
+dag-case: $(call case_files,$(BODIES:%=%/v$(V)_a$(A)))
 endif
 
 # A missing tool: say how to get it (an existing binary has no prerequisites, so it is up to date).
@@ -61,36 +95,46 @@ $(BIN)/%:
 $(RESULTS) $(FIG):
 	@mkdir -p $@
 
-$(RESULTS)/packing.h5: $(SCENE_FILE) $(BIN)/pack | $(RESULTS)
-	@$(TIMED) $@ $(LAUNCH) $(BIN)/pack $(SCENE_FILE) -o $@
-
-$(RESULTS)/assembly.h5: $(SCENE_FILE) $(RESULTS)/packing.h5 $(BIN)/bond
-	@$(TIMED) $@ $(LAUNCH) $(BIN)/bond $(SCENE_FILE) $(RESULTS)/packing.h5 -o $@
-
-# --- one impact case: v<V>_a<A>/ (the stem of these pattern rules is "<V>_a<A>") ---
+# --- one body and its cases: $(1) its folder, $(2) the tools' --set of its seed -----------------
+# The stem of the case rules is "<V>_a<A>" (folder v<V>_a<A>/).
 case_velocity = $(firstword $(subst _a, ,$*))
 case_angle    = $(lastword $(subst _a, ,$*))
 
-$(RESULTS)/v%/impact.h5: $(SCENE_FILE) $(RESULTS)/assembly.h5 $(BIN)/simulate
-	@mkdir -p $(@D)
-	@$(TIMED) $@ $(LAUNCH) $(BIN)/simulate $(SCENE_FILE) $(RESULTS)/assembly.h5 \
-	  --velocity $(case_velocity) --angle $(case_angle) --threads $(THREADS) -o $@
+define body_rules
+$(1)/packing.h5: $(SCENE_FILE) $(BIN)/pack
+	@mkdir -p $$(@D)
+	@$$(TIMED) $$@ $$(LAUNCH) $(BIN)/pack $(SCENE_FILE)$(if $(2), $(2)) -o $$@
 
-$(RESULTS)/v%/fragments.h5: $(SCENE_FILE) $(RESULTS)/v%/impact.h5 $(BIN)/label-fragments
-	@$(TIMED) $@ $(LAUNCH) $(BIN)/label-fragments $(@D)/impact.h5 -o $@
+$(1)/assembly.h5: $(SCENE_FILE) $(1)/packing.h5 $(BIN)/bond
+	@$$(TIMED) $$@ $$(LAUNCH) $(BIN)/bond $(SCENE_FILE)$(if $(2), $(2)) $(1)/packing.h5 -o $$@
 
-$(RESULTS)/v%/sizes.h5: $(SCENE_FILE) $(RESULTS)/v%/impact.h5 $(RESULTS)/v%/fragments.h5 $(BIN)/fit-ellipsoid
-	@$(TIMED) $@ $(LAUNCH) $(BIN)/fit-ellipsoid $(@D)/impact.h5 $(@D)/fragments.h5 -o $@
+$(1)/v%/impact.h5: $(SCENE_FILE) $(1)/assembly.h5 $(BIN)/simulate
+	@mkdir -p $$(@D)
+	@$$(TIMED) $$@ $$(LAUNCH) $(BIN)/simulate $(SCENE_FILE)$(if $(2), $(2)) $(1)/assembly.h5 \
+	  --velocity $$(case_velocity) --angle $$(case_angle) --threads $$(THREADS) -o $$@
 
-$(RESULTS)/v%/psd.json: $(SCENE_FILE) $(RESULTS)/v%/impact.h5 $(RESULTS)/v%/fragments.h5 $(RESULTS)/v%/sizes.h5 \
-                        $(BIN)/size-distribution
-	@$(TIMED) $@ $(LAUNCH) $(BIN)/size-distribution $(@D)/impact.h5 $(@D)/fragments.h5 $(@D)/sizes.h5 -o $@
+$(1)/v%/fragments.h5: $(SCENE_FILE) $(1)/v%/impact.h5 $(BIN)/label-fragments
+	@$$(TIMED) $$@ $$(LAUNCH) $(BIN)/label-fragments $$(@D)/impact.h5 -o $$@
 
-# --- the sweep: the master curve (Eq. 26 on v_eq of Eq. 25) and its figure (paper Fig. 20) ---
-$(RESULTS)/master-curve.json $(FIG)/fig20_master_curve.png $(FIG)/fig20_master_curve.svg &: $(SCENE_FILE) $(PSDS) \
-                                                        $(BIN)/fit-master-curve | $(FIG)
-	@$(TIMED) $(RESULTS)/master-curve.json $(LAUNCH) $(BIN)/fit-master-curve $(PSDS) \
-	  -o $(RESULTS)/master-curve.json --plot $(FIG)/fig20_master_curve.png --plot $(FIG)/fig20_master_curve.svg
+$(1)/v%/sizes.h5: $(SCENE_FILE) $(1)/v%/impact.h5 $(1)/v%/fragments.h5 $(BIN)/fit-ellipsoid
+	@$$(TIMED) $$@ $$(LAUNCH) $(BIN)/fit-ellipsoid $$(@D)/impact.h5 $$(@D)/fragments.h5 -o $$@
+
+$(1)/v%/psd.json: $(SCENE_FILE) $(1)/v%/impact.h5 $(1)/v%/fragments.h5 $(1)/v%/sizes.h5 $(BIN)/size-distribution
+	@$$(TIMED) $$@ $$(LAUNCH) $(BIN)/size-distribution $$(@D)/impact.h5 $$(@D)/fragments.h5 $$(@D)/sizes.h5 -o $$@
+endef
+$(eval $(call body_rules,$(RESULTS),))
+$(foreach s,$(filter-out $(SCENE_SEED),$(SEEDS_SORTED)),$(eval $(call body_rules,$(RESULTS)/seed$(s),$(call seed_set,$(s)))))
+
+# --- the sweep: statistics over the seeds and the master curve (Eq. 26 on v_eq of Eq. 25) --------
+# pipelines/ensemble.py fits every run at once with fit-master-curve (master-curve.json), redoes
+# the fit on bootstrap resamples of whole seeds for intervals that include the seed scatter, and
+# writes the per-case mean, sd and 95 % interval (statistics.json). A sweep the fit refuses (too few
+# cases, nothing broken) gets a statistics.json that says why, and no master-curve.json; the
+# figures and the report are still made. The fits are cheap and run here, not through $(LAUNCH).
+$(RESULTS)/statistics.json: $(SCENE_FILE) $(SEEDS_STAMP) $(PSDS) $(BIN)/fit-master-curve $(PIPE)/ensemble.py \
+                            $(PIPE)/stats.py $(PIPE)/script_io.py
+	@$(PY) $(PIPE)/ensemble.py --fit $(BIN)/fit-master-curve --master-curve $(RESULTS)/master-curve.json -o $@ \
+	  $(foreach s,$(SEEDS_SORTED),--seed $(s) $(addsuffix /psd.json,$(call runs_of,$(call seed_dir,$(s)))))
 
 include $(PIPE)/figures.mk
 include $(PIPE)/report.mk

@@ -1,13 +1,49 @@
-"""What the pipeline scripts share: the error exit of the tools (DESIGN §2: `<script>: error: …`
-on stderr, exit 2) and reading a JSON file with that error."""
+"""What the pipeline scripts share (docs/architecture.md, "Conventions"): one error path, one atomic
+write and one way to run an external program.
+
+- `fail(message, code=2)`: `<script>: error: <message>` on stderr and exit `code` (2: bad input,
+  as the tools; 1: a failure of something the script ran, e.g. gnuplot).
+- `main_guard(main)`: runs a script's main so that an unexpected OSError (a full disk, a vanished
+  folder) or a failing external program ends in one such line and exit 1, never a traceback.
+- `write_atomic(path, text)`: the file appears complete or not at all (temporary name, then
+  rename), like the tools' outputs (docs/architecture.md, "Conventions").
+- `run(command, what)`: an external program; a missing program or a non-zero exit fails with
+  exit 1 naming it and the last line of its stderr.
+"""
 import json
 import os
+import subprocess
 import sys
 
 
-def fail(message):
-    print(f"{os.path.basename(sys.argv[0])}: error: {message}", file=sys.stderr)
-    sys.exit(2)
+class ScriptError(Exception):
+    """A failure that ends the script with `<script>: error: <message>` and exit `code`."""
+
+    def __init__(self, message, code=1):
+        super().__init__(message)
+        self.code = code
+
+
+def script_name():
+    return os.path.basename(sys.argv[0]) or "script"
+
+
+def fail(message, code=2):
+    print(f"{script_name()}: error: {message}", file=sys.stderr)
+    sys.exit(code)
+
+
+def main_guard(main):
+    """Run main(sys.argv) and exit with its return value (None: 0); errors as in the module doc."""
+    try:
+        code = main(sys.argv)
+    except ScriptError as e:
+        fail(str(e), e.code)
+    except OSError as e:
+        fail(f"{e.filename + ': ' if getattr(e, 'filename', None) else ''}{e.strerror or e}", 1)
+    except KeyboardInterrupt:
+        sys.exit(130)
+    sys.exit(code or 0)
 
 
 def read_json(path, what=""):
@@ -17,3 +53,35 @@ def read_json(path, what=""):
             return json.load(f)
     except (OSError, ValueError) as e:
         fail(f"{path}: cannot read{' ' + what if what else ''}: {e}")
+
+
+def write_atomic(path, text, mode="w"):
+    """Write text (or bytes with mode "wb") to path under a temporary name, then rename it."""
+    temp = f"{path}.tmp.{os.getpid()}"
+    try:
+        with open(temp, mode, **({} if "b" in mode else {"encoding": "utf-8"})) as f:
+            f.write(text)
+        os.replace(temp, path)
+    except BaseException:
+        if os.path.exists(temp):
+            os.remove(temp)
+        raise
+
+
+def write_json_atomic(path, value):
+    write_atomic(path, json.dumps(value, indent=1) + "\n")
+
+
+def run(command, what=None, **kwargs):
+    """subprocess.run(command, text=True, stderr captured unless given); ScriptError when it cannot
+    start or exits non-zero (the message names `what` or the program and its last stderr line)."""
+    kwargs.setdefault("stderr", subprocess.PIPE)
+    try:
+        proc = subprocess.run(command, text=True, check=False, **kwargs)
+    except FileNotFoundError:
+        raise ScriptError(f"{command[0]}: no such program (is it installed? scripts/install-deps)") from None
+    if proc.returncode != 0:
+        last = (proc.stderr or "").strip().splitlines()[-1:] if isinstance(proc.stderr, str) else []
+        raise ScriptError(f"{what or command[0]} failed (exit {proc.returncode})"
+                          f"{': ' + last[0] if last else ''}")
+    return proc

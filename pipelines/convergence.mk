@@ -1,4 +1,4 @@
-# Speed versus accuracy (issue 7; docs/speed-accuracy.md): one impact case run while one knob at a
+# Speed versus accuracy (docs/speed-accuracy.md): one impact case run while one knob at a
 # time is varied, tabulated with its cost. Included by Makefile.workflow (SCENE, RESULTS, BIN).
 #   make -f Makefile.workflow convergence SCENE=demo                 # the full study (hours)
 #   make -f Makefile.workflow convergence SCENE=tiny CONVERGENCE=tiny # the CI version (< 1 min)
@@ -43,9 +43,6 @@ CONV_SWITCHES ?= base no-rolling no-friction no-pp-friction gravity clip-normal
 CONV_END    ?=
 endif
 
-# The scene's own mean radius and spread, so that resolution K scales both radii by r̄/(R/K):
-# r_min, r_max = K-scaled copies of the scene's (the radius ratio r_max/r_min is kept).
-conv_scene_value = $(shell $(CONV_PY) -c "import json,sys; s=json.load(open('$(CONV_SCENE)')); print(s$(1))")
 CONV_CASES := $(foreach a,$(CONV_ANGLES),v$(CONV_V)_a$(a))
 conv_case_outputs = $(foreach c,$(CONV_CASES),$(1)/$(c)/psd.json)
 # The resolution knob may run fewer angles (it is the expensive one): CONV_RES_ANGLES.

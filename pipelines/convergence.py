@@ -1,10 +1,15 @@
 #!/usr/bin/python3
-"""Speed versus accuracy tables (issue 7; pipelines/convergence.mk, docs/speed-accuracy.md).
+"""Speed versus accuracy tables (pipelines/convergence.mk, docs/speed-accuracy.md).
 
   convergence.py DIR OUTPUT...            tabulate the runs into DIR/table.{md,csv}, DIR/convergence.png
   convergence.py --expect-abort OUT -- COMMAND...
                                           run a simulate that must stop (ξ past the limit) and
                                           record its exit code and message in OUT (JSON)
+  convergence.py --plot TABLE.csv OUT.png TITLE
+                                          redraw the plot from a table.csv (columns as written
+                                          here; a `damage_sd` column, as in
+                                          docs/figures/speed_accuracy_demo.csv, gives the
+                                          resolution rows error bars instead of one point a seed)
 
 Each OUTPUT is DIR/<knob>/v<V>_a<A>/psd.json (a finished run) or .../abort.json. A run's row
 joins psd.json (damage and breakage ratio, fragments, initial bonds), the root attributes of
@@ -14,6 +19,7 @@ packing (Σ r³ / R³, from packing.h5). Relative differences are against the fi
 each knob: the smallest ξ, the largest R/r̄ (mean over seeds), the scene as it is (switches).
 """
 import csv
+import io
 import json
 import math
 import os
@@ -23,6 +29,8 @@ import subprocess
 import sys
 import time
 
+from script_io import ScriptError, main_guard, run, write_atomic, write_json_atomic
+
 COLUMNS = ["knob", "setting", "seed", "angle_deg", "velocity", "status", "particles", "solid_fraction",
            "bonds", "time_step", "steps", "damage_ratio", "breakage_ratio", "fragments", "max_energy_error",
            "wall_s", "cpu_s", "bond_steps_per_s", "message"]
@@ -31,7 +39,10 @@ COLUMNS = ["knob", "setting", "seed", "angle_deg", "velocity", "status", "partic
 def expect_abort(out, command):
     """Run COMMAND; record exit code and last stderr line. A run that does not abort is recorded too."""
     start = time.monotonic()
-    proc = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, check=False)
+    try:
+        proc = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, check=False)
+    except FileNotFoundError:
+        raise ScriptError(f"{command[0]}: no such program") from None
     wall = time.monotonic() - start
     lines = [l for l in proc.stderr.splitlines() if "error:" in l] or proc.stderr.strip().splitlines()[-1:]
     record = {"command": command, "exit_code": proc.returncode, "wall_seconds": round(wall, 3),
@@ -41,11 +52,7 @@ def expect_abort(out, command):
     if output and os.path.exists(output):
         os.remove(output)  # the study wants the abort, not a result past the limit
     print(f"convergence: {out}: exit {proc.returncode}: {record['message']}")
-    temp = f"{out}.tmp.{os.getpid()}"
-    with open(temp, "w", encoding="utf-8") as f:
-        json.dump(record, f, indent=1)
-        f.write("\n")
-    os.replace(temp, out)
+    write_json_atomic(out, record)
     return 0 if proc.returncode in (0, 1) else proc.returncode
 
 
@@ -100,7 +107,7 @@ def row_of(root, path):
     # shared machine inflates far less than the wall time; bond-steps/s is per CPU second.
     wall = timing.get("wall_seconds", float("nan"))
     cpu = timing.get("cpu_seconds", float("nan"))
-    row.update(status="ok", bonds=bonds, time_step=float(attrs["time_step"]), steps=steps,
+    row.update(status="ok", scene_name=str(attrs.get("scene_name", "")), bonds=bonds, time_step=float(attrs["time_step"]), steps=steps,
                damage_ratio=psd["damage_ratio"], breakage_ratio=psd["breakage_ratio"],
                fragments=psd["fragments"]["count"], max_energy_error=float(attrs["max_energy_error"]),
                wall_s=wall, cpu_s=cpu, bond_steps_per_s=bonds * steps / cpu if cpu and cpu > 0 else float("nan"))
@@ -190,108 +197,157 @@ def tables(rows):
 
 
 GNUPLOT = r"""
-set terminal pngcairo size {width},560 enhanced font "DejaVu Sans,13" linewidth 1.5
+set terminal pngcairo size {width},620 enhanced font "DejaVu Sans,13" linewidth 1.5
 set output '{png}'
-set datafile separator ','
 set multiplot layout 1,{n} title "{title}"
 set logscale x
 set xrange [{xlo}:{xhi}]
 set yrange [{ylo}:{yhi}]
 set grid lc rgb '#dddddd'
 set xlabel 'cost: CPU seconds of simulate (one thread)'
-set key top right box opaque
 set ylabel 'damage ratio D_r'
+set key outside right top vertical box opaque spacing 1.1 font ",11"
 {panels}
 unset multiplot
 """
 
-# One panel per angle, with a layer per knob present at that angle: gnuplot 5.4 crashes on a
-# "with labels" layer that has no valid point, so absent knobs get no layer at all.
-KNOB_LAYERS = {
-    "time-step factor": [
-        "using (strcol(1) eq 'time-step factor' && strcol(4) eq '{a}' && strcol(6) eq 'ok' ? $17 : 1/0):12 "
-        "with linespoints pt 7 ps 1.2 lc rgb '#1b9e77' title 'ξ (labels)'",
-        "using (strcol(1) eq 'time-step factor' && strcol(4) eq '{a}' && strcol(6) eq 'ok' ? $17 : 1/0):12:2 "
-        "with labels offset 0,1 font \",10\" notitle"],
-    "resolution R/r": [
-        "using (strcol(1) eq 'resolution R/r' && strcol(4) eq '{a}' ? $17 : 1/0):12 "
-        "with points pt 5 ps 1.0 lc rgb '#d95f02' title 'R/r̄ (seeds)'",
-        "using (strcol(1) eq 'resolution R/r' && strcol(4) eq '{a}' && strcol(3) eq '{seed}' ? $17 : 1/0):12:2 "
-        "with labels offset 0,-1 font \",10\" tc rgb '#d95f02' notitle"],
-    "switch": [
-        "using (strcol(1) eq 'switch' && strcol(4) eq '{a}' ? $17 : 1/0):12 "
-        "with points pt 9 ps 1.4 lc rgb '#7570b3' title 'switches'",
-        "using (strcol(1) eq 'switch' && strcol(4) eq '{a}' ? $17 : 1/0):12:2 "
-        "with labels offset 0,-1 rotate by 30 font \",9\" tc rgb '#7570b3' notitle"],
-}
+SWITCH_STYLE = [(9, "#7570b3"), (11, "#e7298a"), (13, "#66a61e"), (15, "#e6ab02"), (4, "#a6761d"), (6, "#666666"),
+                (8, "#1f78b4"), (10, "#b15928")]
 
 
-def gnuplot_panels(ok_rows, csv_path):
-    """Panels of the rows gnuplot can place (finite CPU time > 0 on the log axis), one per angle;
-    the resolution labels name the lowest seed present, not a literal one."""
-    def placed(r):
-        return isinstance(r["cpu_s"], float) and math.isfinite(r["cpu_s"]) and r["cpu_s"] > 0
-    rows = [r for r in ok_rows if placed(r)]
-    panels = []
-    for a in sorted({f"{r['angle_deg']:g}" for r in rows}, key=float):
-        at = [r for r in rows if f"{r['angle_deg']:g}" == a]
-        here = {r["knob"] for r in at}
-        seeds = sorted((r["seed"] for r in at if r["knob"] == "resolution R/r"), key=int)
-        layers = [layer.format(a=a, seed=seeds[0] if seeds else "1")
-                  for knob, pair in KNOB_LAYERS.items() if knob in here for layer in pair]
-        if layers:
-            panels.append(f"set title 'θ = {a}°'\nplot '{csv_path}' " + ", \\\n     '' ".join(layers))
-    return panels
+def number(v):
+    try:
+        x = float(v)
+    except (TypeError, ValueError):
+        return None
+    return x if math.isfinite(x) else None
 
 
-def write_atomic(path, text):
-    temp = f"{path}.tmp.{os.getpid()}"
-    with open(temp, "w", encoding="utf-8") as f:
-        f.write(text)
-    os.replace(temp, path)
+def plot_layers(rows, angle):
+    """The data blocks and plot clauses of one panel: ξ (a line, each point labelled with ξ),
+    resolution (mean over seeds with ± sd bars, labelled R/r̄) and one point style per switch
+    (named in the key: labels beside points that sit within a few percent of each other overlap)."""
+    at = [r for r in rows if f"{float(r['angle_deg']):g}" == angle and number(r["cpu_s"]) and number(r["cpu_s"]) > 0
+          and number(r["damage_ratio"]) is not None]
+    blocks, clauses = [], []
+
+    def block(lines):
+        blocks.append("\n".join(lines))
+        return len(blocks) - 1
+
+    xi = sorted((r for r in at if r["knob"] == "time-step factor"), key=lambda r: float(r["setting"]))
+    if xi:
+        k = block([f"{number(r['cpu_s']):.6g} {number(r['damage_ratio']):.6g} {r['setting']}" for r in xi])
+        clauses += [f"index {k} using 1:2 with linespoints pt 7 ps 1.2 lc rgb '#1b9e77' title 'ξ'",
+                    f"index {k} using 1:2:3 with labels offset 0,1.1 rotate by 30 left font ',10' tc rgb '#1b9e77' notitle"]
+    res = {}
+    for r in at:
+        if r["knob"] == "resolution R/r":
+            res.setdefault(float(r["setting"]), []).append(r)
+    if res:
+        lines = []
+        for key in sorted(res):
+            g = res[key]
+            d = [number(r["damage_ratio"]) for r in g]
+            sd = number(g[0].get("damage_sd")) if len(g) == 1 else (statistics.stdev(d) if len(d) > 1 else None)
+            lines.append(f"{statistics.mean(number(r['cpu_s']) for r in g):.6g} {statistics.mean(d):.6g} "
+                         f"{sd if sd is not None else 0:.6g} {key:g}")
+        k = block(lines)
+        clauses += [f"index {k} using 1:2:3 with yerrorbars pt 5 ps 1.0 lc rgb '#d95f02' "
+                    "title 'R/r̄ (mean ± sd, seeds)'",
+                    f"index {k} using 1:2:4 with labels offset 0,-1.1 font ',10' tc rgb '#d95f02' notitle"]
+    sw = sorted((r for r in at if r["knob"] == "switch"), key=lambda r: (r["setting"] != "base", r["setting"]))
+    for i, r in enumerate(sw):
+        pt, colour = SWITCH_STYLE[i % len(SWITCH_STYLE)]
+        k = block([f"{number(r['cpu_s']):.6g} {number(r['damage_ratio']):.6g}"])
+        clauses.append(f"index {k} using 1:2 with points pt {pt} ps 1.5 lc rgb '{colour}' "
+                       f"title 'switch: {r['setting']}'")
+    return blocks, clauses
+
+
+def plot(rows, png, title):
+    """convergence.png: one panel per angle of the finished rows (see plot_layers)."""
+    ok = [r for r in rows if r["status"] == "ok"]
+    angles = sorted({f"{float(r['angle_deg']):g}" for r in ok}, key=float)
+    data_path = png + ".tmp.dat"
+    blocks, panels = [], []
+    for a in angles:
+        b, clauses = plot_layers(ok, a)
+        if not clauses:
+            continue
+        first = len(blocks)
+        blocks += b
+        clauses = [re.sub(r"^index (\d+)", lambda m: f"index {int(m.group(1)) + first}", c) for c in clauses]
+        panels.append(f"set title 'θ = {a}°'\nplot '{data_path}' " + ", \\\n     '' ".join(clauses))
+    if not panels:
+        panels = ["set title 'no finished run'\nplot 1/0 notitle"]
+    costs = [number(r["cpu_s"]) for r in ok if number(r["cpu_s"]) and number(r["cpu_s"]) > 0] or [1.0]
+    damage = [number(r["damage_ratio"]) for r in ok if number(r["damage_ratio"]) is not None] or [0.5]
+    script = GNUPLOT.format(png=png + ".tmp.png", panels="\n".join(panels), n=len(panels), width=960 * len(panels),
+                            title=title.replace('"', "'"), xlo=min(costs) / 2, xhi=max(costs) * 2,
+                            ylo=max(min(damage) - 0.08, 0), yhi=min(max(damage) + 0.08, 1.05))
+    try:
+        write_atomic(data_path, "\n\n\n".join(blocks) + "\n")
+        run(["gnuplot"], what=f"gnuplot drawing {png}", input=script)
+        os.replace(png + ".tmp.png", png)
+    finally:
+        for t in (data_path, png + ".tmp.png"):
+            if os.path.exists(t):
+                os.remove(t)
+
+
+def plot_title(rows, scene):
+    """The scene's name and the speed: no folder (a build or results path means nothing to a reader)."""
+    speeds = sorted({float(r["velocity"]) for r in rows})
+    return f"{scene}: v = {', '.join(f'{v:g}' for v in speeds)} m/s" if speeds else scene
 
 
 def tabulate(root, outputs):
     rows = [row_of(root, p) for p in outputs]
     csv_path = os.path.join(root, "table.csv")
-    temp = f"{csv_path}.tmp.{os.getpid()}"
-    with open(temp, "w", newline="", encoding="utf-8") as f:
-        w = csv.writer(f)
-        w.writerow(COLUMNS)
-        for r in rows:
-            w.writerow(["%g" % r[c] if isinstance(r[c], float) else r[c] for c in COLUMNS])
-    os.replace(temp, csv_path)
+    out = io.StringIO()
+    w = csv.writer(out)
+    w.writerow(COLUMNS)
+    for r in rows:
+        w.writerow(["%g" % r[c] if isinstance(r[c], float) else r[c] for c in COLUMNS])
+    write_atomic(csv_path, out.getvalue())
     ok = [r for r in rows if r["status"] == "ok"]
-    title = f"{os.path.normpath(root)}: v = {rows[0]['velocity']:g} m/s" if rows else root
     md = [f"# Speed versus accuracy: {os.path.normpath(root)}", "",
           f"{len(ok)} runs ({sum(r['cpu_s'] for r in ok if isinstance(r['cpu_s'], float)):.0f} CPU s of simulate, one thread each); "
           "generated by pipelines/convergence.py from the files of pipelines/convergence.mk.", ""]
     md += tables(rows)
     write_atomic(os.path.join(root, "table.md"), "\n".join(md) + "\n")
     png = os.path.join(root, "convergence.png")
-    # Explicit ranges, shared by the panels (autoscale of a single run only warns and guesses).
-    costs = [r["cpu_s"] for r in ok if isinstance(r["cpu_s"], float) and r["cpu_s"] > 0] or [1.0]
-    damage = [r["damage_ratio"] for r in ok] or [0.5]
-    panels = gnuplot_panels(ok, csv_path) or ["set title 'no finished run'\nplot 1/0 notitle"]
-    script = GNUPLOT.format(png=png + ".tmp.png", panels="\n".join(panels), n=len(panels), width=700 * len(panels),
-                            title=title,
-                            xlo=min(costs) / 2, xhi=max(costs) * 2,
-                            ylo=max(min(damage) - 0.05, 0), yhi=min(max(damage) + 0.05, 1.05))
-    subprocess.run(["gnuplot"], input=script, text=True, check=True)
-    os.replace(png + ".tmp.png", png)
+    plot([{k: ("%g" % v if isinstance(v, float) else str(v)) for k, v in r.items()} for r in rows], png,
+         plot_title(rows, scene_name(root, rows)))
     print(f"convergence: {len(rows)} runs tabulated in {os.path.join(root, 'table.md')}, plot {png}")
     return 0
 
 
+def scene_name(root, rows):
+    """The scene of the runs (impact.h5's `scene_name`), else the name of the folder above DIR."""
+    names = sorted({r["scene_name"] for r in rows if r.get("scene_name")})
+    return names[0] if names else os.path.basename(os.path.dirname(os.path.normpath(root)))
+
+
 def main(argv):
+    if len(argv) == 5 and argv[1] == "--plot":
+        with open(argv[2], encoding="utf-8", newline="") as f:
+            rows = list(csv.DictReader(f))
+        for key in ("knob", "setting", "angle_deg", "velocity", "status", "damage_ratio", "cpu_s"):
+            if rows and key not in rows[0]:
+                raise ScriptError(f"{argv[2]}: column {key}: missing", 2)
+        plot(rows, argv[3], argv[4])
+        print(f"convergence: {len(rows)} rows of {argv[2]} drawn in {argv[3]}")
+        return 0
     if len(argv) >= 4 and argv[1] == "--expect-abort" and "--" in argv:
         k = argv.index("--")
         return expect_abort(argv[2], argv[k + 1:])
-    if len(argv) < 3:
-        print(__doc__, file=sys.stderr)
-        return 2
+    if len(argv) < 3 or argv[1].startswith("-"):
+        raise ScriptError("usage: convergence.py DIR OUTPUT... | --expect-abort OUT -- COMMAND... | "
+                          "--plot TABLE.csv OUT.png TITLE", 2)
     return tabulate(argv[1], argv[2:])
 
 
 if __name__ == "__main__":
-    sys.exit(main(sys.argv))
+    main_guard(main)

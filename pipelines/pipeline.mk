@@ -15,9 +15,12 @@ TIMED := $(PY) $(PIPE)/timed.py
 FIG   := $(RESULTS)/figures
 
 # The sweep, from the scene: every impact.velocities × impact.angles_deg (pipelines/sweep.py).
-# Read only when this make runs the DAG (the top-level make may run before python3 is installed).
+# Read only when this make runs the DAG (the top-level make may run before python3 is installed):
+# with BIN on the command line for every goal but the non-DAG ones (a file of the DAG too, as the
+# SLURM tasks ask for: pipelines/slurm-task.sh).
+NON_DAG_GOALS := build deps test test-slow test-slurm asan clean slurm convergence dag-convergence
 ifeq ($(origin BIN),command line)
-RUNS_DAG := $(filter dag-% $(DAG_GOALS) pipeline,$(or $(MAKECMDGOALS),all))
+RUNS_DAG := $(filter-out $(NON_DAG_GOALS),$(or $(MAKECMDGOALS),all))
 else
 RUNS_DAG := $(filter dag-%,$(MAKECMDGOALS))
 endif
@@ -55,8 +58,7 @@ RUNS := $(foreach b,$(BODIES),$(call runs_of,$(b)))
 SEEDS_STAMP := $(RESULTS)/seeds.txt
 ifneq ($(RUNS_DAG),)
 ifneq ($(file < $(SEEDS_STAMP)),$(strip $(SEEDS_SORTED)))
-$(shell mkdir -p $(RESULTS))
-$(file > $(SEEDS_STAMP),$(strip $(SEEDS_SORTED)))
+$(shell mkdir -p $(RESULTS) && echo '$(strip $(SEEDS_SORTED))' >$(SEEDS_STAMP).tmp.$$$$ && mv -f $(SEEDS_STAMP).tmp.$$$$ $(SEEDS_STAMP))
 endif
 endif
 
@@ -73,12 +75,16 @@ THREADS ?= $(shell j='$(patsubst -j%,%,$(filter -j%,$(MAKEFLAGS)))'; \
   elif [ -z "$$j" ]; then echo $(NPROC); \
   else t=$$(( $(NPROC) / j )); [ $$t -ge 1 ] && echo $$t || echo 1; fi)
 
-.PHONY: dag-all dag-sweep dag-master-curve dag-figures dag-report dag-case
+.PHONY: dag-all dag-sweep dag-master-curve dag-figures dag-report dag-case dag-list
 
 dag-all: dag-report
 dag-sweep: $(call case_files,$(RUNS))
 dag-master-curve: $(RESULTS)/statistics.json
 dag-report: $(RESULTS)/report.md
+# The bodies and runs of the sweep, one "body DIR" / "run DIR" a line (for pipelines/slurm.py).
+dag-list:
+	@printf 'body %s\n' $(BODIES)
+	@printf 'run %s\n' $(RUNS)
 
 # One case, in or outside the scene's sweep, on every body: make -f Makefile.workflow case V=40 A=60.
 ifneq ($(filter dag-case,$(MAKECMDGOALS))$(if $(filter command line,$(origin BIN)),$(filter case,$(MAKECMDGOALS))),)

@@ -47,3 +47,10 @@ foreach(script ${e2e_tests})
   add_test(NAME e2e:${stem} COMMAND bash ${script} ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
   set_tests_properties(e2e:${stem} PROPERTIES LABELS e2e TIMEOUT 1200)
 endforeach()
+
+# The single-node SLURM test (root, slurm-wlm and munge; a few minutes): labels slurm and slow, so
+# the default suite (ctest -LE slow) leaves it out; run it with ctest -L slurm or
+# make -f Makefile.workflow test-slurm.
+add_test(NAME slurm:cluster COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/slurm/cluster.sh ${CMAKE_BINARY_DIR}/bin
+                                    ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm:cluster PROPERTIES LABELS "slurm;slow" TIMEOUT 1800)

@@ -1,5 +1,5 @@
 #!/bin/bash
-# The tiny convergence study (issue 7): `make convergence CONVERGENCE=tiny` on the tiny scene runs
+# The tiny convergence study (docs/speed-accuracy.md): `make convergence CONVERGENCE=tiny` on the tiny scene runs
 # ξ 0.1 and 0.3 and one run past the stability limit, which must fail with exit 1 (recorded as
 # abort.json), and tabulates them; a second make does nothing.
 set -eu

@@ -54,11 +54,11 @@ dag -j2 >"$WORK/run3.log" 2>&1 || fail "rerun after deleting $victim/impact.h5 f
 snapshot "$WORK/s3"
 changed "$WORK/s2" "$WORK/s3" >"$WORK/changed3"
 for f in ./$victim/impact.h5 ./$victim/fragments.h5 ./$victim/sizes.h5 ./$victim/psd.json ./master-curve.json \
-  ./figures/fig13_damage_ratio.png ./figures/fig17_size_distribution.png ./figures/fig18_breakage_ratio.png \
+  ./statistics.json ./figures/fig13_damage_ratio.png ./figures/fig17_size_distribution.png ./figures/fig18_breakage_ratio.png \
   ./figures/fig19_damage_vs_breakage.png ./figures/fig20_master_curve.png ./report.md; do
   grep -qxF "$f" "$WORK/changed3" || fail "deleting $victim/impact.h5 did not remake $f"
 done
-outside=$(grep -v -e "^\./$victim/" -e '^\./master-curve\.' -e '^\./report\.md$' -e '^\./figures/' "$WORK/changed3";
+outside=$(grep -v -e "^\./$victim/" -e '^\./master-curve\.' -e '^\./statistics\.json$' -e '^\./report\.md$' -e '^\./figures/' "$WORK/changed3";
   grep -e '^\./figures/fig05' "$WORK/changed3")
 [ -z "$outside" ] || fail "deleting $victim/impact.h5 also remade: $outside"
 [ "$(grep -c 'bin/simulate ' "$WORK/run3.log")" = 1 ] || fail "deleting one impact.h5 ran simulate $(grep -c 'bin/simulate ' "$WORK/run3.log") times"
@@ -95,18 +95,18 @@ for f in ./$killed/impact.h5 ./$killed/psd.json ./$refit/sizes.h5 ./$refit/psd.j
   grep -qxF "$f" "$WORK/changed6" || fail "resume did not remake $f"
 done
 grep -qxF "./$refit/impact.h5" "$WORK/changed6" && fail "resume reran simulate of $refit (only its sizes.h5 was missing)"
-outside=$(grep -v -e "^\./$killed/" -e "^\./$refit/" -e '^\./master-curve\.' -e '^\./report\.md$' -e '^\./figures/' \
+outside=$(grep -v -e "^\./$killed/" -e "^\./$refit/" -e '^\./master-curve\.' -e '^\./statistics\.json$' -e '^\./report\.md$' -e '^\./figures/' \
   "$WORK/changed6")
 [ -z "$outside" ] || fail "resume also remade: $outside"
 dag -q || fail "make -q: not up to date after the resume"
 
 # 5. Touching the scene reruns everything, and the rerun reproduces every number (the tools are
-# deterministic, DESIGN §2).
+# deterministic: docs/architecture.md, "Conventions").
 sleep 0.01
 touch "$WORK/e2e.json"
 dag -j2 >"$WORK/run6.log" 2>&1 || fail "rerun after touching the scene failed"
 snapshot "$WORK/s7"
-stale=$(join "$WORK/s6" "$WORK/s7" | awk '$2 == $3 && $1 !~ /\.(vtu|pvd|time\.json|dat|vars\.gp)$/ { print $1 }')
+stale=$(join "$WORK/s6" "$WORK/s7" | awk '$2 == $3 && $1 !~ /\.(vtu|pvd|time\.json|dat|vars\.gp)$/ && $1 != "./seeds.txt" { print $1 }')
 [ -z "$stale" ] || fail "touching the scene did not remake: $stale"
 for tool in pack bond simulate label-fragments fit-ellipsoid size-distribution fit-master-curve; do
   n=$(grep -c "bin/$tool " "$WORK/run6.log")

@@ -22,7 +22,7 @@ if (fitted && v_threshold > 0.5) {
 if (fitted) {
   set label 2 fit_text at graph 0.97, graph 0.42 right front
 } else {
-  set label 2 reason at graph 0.5, graph 0.55 center front tc rgb "#b00000"
+  set label 2 reason at graph 0.5, graph 0.55 center front noenhanced tc rgb "#b00000"
 }
 if (fitted && errorbars) {
   plot data index n using 1:3:4 with filledcurves fc rgb "#cccccc" fs solid 0.5 noborder title "95 % band (seeds)", \

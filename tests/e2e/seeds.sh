@@ -1,6 +1,7 @@
 #!/bin/bash
 # Seeds as a sweep dimension (docs/workflow.md, "Seeds" and "Statistics over seeds"), on a copy of
 # data/scenes/e2e.json with a shorter end time (0.15 ms: the pipeline is under test, not physics):
+#  0. the t quantiles and bootstrap resamples of pipelines/stats.py;
 #  1. SEEDS that are not distinct positive integers stop make with a message naming SEEDS, before
 #     anything is written;
 #  2. the default run (the scene's seed 1) has one seed per case and no intervals;
@@ -34,6 +35,25 @@ json.dump(s, open(sys.argv[3], "w"), indent=1)
 EOF
 dag() { make --no-print-directory -C "$SRC" -f Makefile.workflow SCENE=e2e SCENE_FILE="$WORK/e2e.json" BIN="$BIN" "$@"; }
 start=$(date +%s)
+
+# 0. pipelines/stats.py: Student's t quantiles against the tables (Abramowitz & Stegun, Table
+# 26.10; 7 digits, so tolerance 1e-6), and the exact bootstrap's resamples of 3 seeds (C(5, 3) = 10
+# distinct multisets whose multinomial weights sum to 1).
+PYTHONPATH="$SRC/pipelines" $PY - <<'EOF' || fail "pipelines/stats.py"
+import math, random
+import stats
+table = {1: 12.7062047, 2: 4.3026527, 3: 3.1824463, 4: 2.7764451, 5: 2.5705818, 10: 2.2281389, 30: 2.0422725}
+for dof, t in table.items():
+    assert abs(stats.t_quantile(0.975, dof) - t) < 1e-6, (dof, stats.t_quantile(0.975, dof), t)
+assert abs(stats.t_quantile(0.025, 4) + table[4]) < 1e-6
+r = stats.resamples(3, 1000, random.Random(1))
+assert len(r) == 10 and abs(math.fsum(w for _, w in r) - 1) < 1e-12
+w = dict((tuple(i), w) for i, w in r)
+assert w[(0, 0, 0)] == 1 / 27 and w[(0, 1, 2)] == 6 / 27, w
+assert len(stats.resamples(7, 1000, random.Random(1))) == 1000  # C(13, 7) = 1716 > 1000: Monte Carlo
+assert stats.weighted_quantile([3, 1, 2], [0.25, 0.25, 0.5], 0.025) == 1
+assert stats.weighted_quantile([3, 1, 2], [0.25, 0.25, 0.5], 0.975) == 3
+EOF
 
 # 1. Bad SEEDS.
 for bad in "0" "x" "1 1" "-3" "01" "1.5" ""; do

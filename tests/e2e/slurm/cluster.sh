@@ -120,14 +120,14 @@ echo "slurm: LAUNCH=srun run $(($(date +%s) - t)) s"
 $PY "$SRC/tests/e2e/slurm/compare_results.py" "$WORK/local" "$WORK/srun" >"$WORK/cmp-srun.log" ||
   { fail "LAUNCH=srun results differ from the local run:"; tail -20 "$WORK/cmp-srun.log"; }
 
-# 4. A task that dies: simulate of one run is killed inside its array task (a launcher that sends
-# SIGKILL, handed to the task's make). The analysis job must be cancelled, the run must leave no
+# 4. A task that dies: simulate of one run is killed inside its array task (a launcher, handed to
+# the task's make, that gives it an end time it cannot reach and sends SIGKILL after 0.5 s). The analysis job must be cancelled, the run must leave no
 # file make takes as done, and resubmitting submits only that run.
 victim=seed8/v40_a45
 rm -f "$WORK/array/$victim/"*
 cat >"$WORK/die.sh" <<'EOF'
 #!/bin/bash
-case $(basename "$1") in simulate) "$@" & sleep 0.3; kill -KILL $!; wait $!; exit $? ;; *) exec "$@" ;; esac
+case $(basename "$1") in simulate) timeout -s KILL 0.5 "$@" --end-time 1; exit $? ;; *) exec "$@" ;; esac
 EOF
 chmod +x "$WORK/die.sh"
 (cd "$SRC" && $PY pipelines/slurm.py --wait -- SCENE=tiny SCENE_FILE="$WORK/tiny.json" RESULTS="$WORK/array" BIN="$BIN" \

@@ -5,7 +5,7 @@ The sweep of Makefile.workflow as SLURM jobs (docs/cluster.md), called by
 `make -f Makefile.workflow slurm`. VAR=VALUE... are the make variables of the sweep (SCENE,
 SCENE_FILE, RESULTS, BIN, SEEDS, …), handed unchanged to every job, so the jobs write exactly the
 results/ tree of a local run. It asks make which bodies (one per seed) and runs (case × seed) the
-sweep has and which of them are not up to date (`make -q`), then submits:
+sweep has and which of them are not up to date (the steps `make -n` would run), then submits:
 
 1. `dembreak-bodies`: a job array, one task per body still to pack and bond;
 2. `dembreak-cases`: a job array, one task per run still to simulate and analyse (afterok 1);
@@ -33,11 +33,8 @@ PIPELINES = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(PIPELINES)
 
 
-def make(variables, *goals, quiet=False):
+def make(variables, *goals):
     command = ["make", "--no-print-directory", "-f", "Makefile.workflow"] + variables + list(goals)
-    if quiet:
-        return subprocess.run(command + ["-q"], cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                              check=False).returncode
     return run(command, what="make " + " ".join(goals), cwd=ROOT, stdout=subprocess.PIPE).stdout
 
 
@@ -128,8 +125,15 @@ def main(argv):
     runs = [l.split(" ", 1)[1] for l in listing if l.startswith("run ")]
     if not bodies or not runs:
         raise ScriptError("make dag-list: no bodies or runs (is the scene's sweep empty?)")
-    todo_bodies = [b + "/assembly.h5" for b in bodies if make(variables, b + "/assembly.h5", quiet=True) != 0]
-    todo_runs = [r + "/psd.json" for r in runs if make(variables, r + "/psd.json", quiet=True) != 0]
+    # What is not up to date: the outputs of the steps `make -n dag-sweep` would run (one make for
+    # the whole sweep; each step's command line is `timed.py OUTPUT …`, pipelines/pipeline.mk).
+    steps = make(variables, "-n", "dag-sweep").split("\n")
+    outputs = {os.path.normpath(l.split("timed.py ", 1)[1].split()[0]) for l in steps if "timed.py " in l}
+    dirs = {os.path.dirname(o) for o in outputs}
+    todo_bodies = [b + "/assembly.h5" for b in bodies if os.path.normpath(b) in dirs
+                   and any(os.path.basename(o) in ("packing.h5", "assembly.h5") for o in outputs
+                           if os.path.dirname(o) == os.path.normpath(b))]
+    todo_runs = [r + "/psd.json" for r in runs if os.path.normpath(r) in dirs]
     print(f"slurm: {len(bodies)} bodies ({len(todo_bodies)} to make), {len(runs)} runs ({len(todo_runs)} to make)")
 
     logs = os.path.join(results, "slurm")

@@ -75,14 +75,16 @@ test-slurm: build
 # The sweep as SLURM jobs (docs/cluster.md): build here (unless BIN is given), then submit the
 # bodies and the runs still to make as job arrays and the analysis after them (pipelines/slurm.py).
 # SBATCH: sbatch options of every job (e.g. --partition=… --account=…); SBATCH_BODY, SBATCH_CASE,
-# SBATCH_ANALYSIS: of one kind of job; SLURM_WAIT=1: wait for the jobs and fail unless all completed.
+# SBATCH_ANALYSIS: of one kind of job; SLURM_WAIT=1: wait for the jobs and fail unless all completed;
+# SLURM_DRY_RUN=1: print the sbatch commands, submit nothing.
 SBATCH ?=
 SBATCH_BODY ?=
 SBATCH_CASE ?=
 SBATCH_ANALYSIS ?=
 SLURM_WAIT ?=
+SLURM_DRY_RUN ?=
 slurm: $(if $(filter command line,$(origin BIN)),,build)
-	@/usr/bin/python3 pipelines/slurm.py $(if $(SLURM_WAIT),--wait) --all '$(SBATCH)' --body '$(SBATCH_BODY)' \
+	@/usr/bin/python3 pipelines/slurm.py $(if $(SLURM_WAIT),--wait) $(if $(SLURM_DRY_RUN),--dry-run) --all '$(SBATCH)' --body '$(SBATCH_BODY)' \
 	  --case '$(SBATCH_CASE)' --analysis '$(SBATCH_ANALYSIS)' -- SCENE=$(SCENE) SCENE_FILE=$(SCENE_FILE) \
 	  RESULTS=$(RESULTS) BIN=$(abspath $(BIN)) $(if $(filter undefined,$(origin SEEDS)),,'SEEDS=$(SEEDS)') \
 	  THREADS=$(if $(filter command line,$(origin THREADS)),$(THREADS),1)

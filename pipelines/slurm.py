@@ -160,6 +160,9 @@ def main(argv):
     analysis = sbatch(common + dep + ["--job-name", "dembreak-analysis", "--output", os.path.join(logs, "analysis-%j.out"),
                                       "--cpus-per-task=1", "--mem=2G", "--time=00:30:00"] + opts["--analysis"],
                       task + ["dag-report"] + variables, dry, submitted)
+    if dry:
+        print("slurm: dry run: nothing submitted")
+        return 0
     print(f"slurm: submitted {' '.join(submitted)}; logs in {logs}/; the report will be {results}/report.md. "
           "If a task fails, the analysis job is cancelled: run the same command again to submit only the runs "
           "still missing.")

@@ -86,7 +86,7 @@ SLURM_DRY_RUN ?=
 slurm: $(if $(filter command line,$(origin BIN)),,build)
 	@/usr/bin/python3 pipelines/slurm.py $(if $(SLURM_WAIT),--wait) $(if $(SLURM_DRY_RUN),--dry-run) --all '$(SBATCH)' --body '$(SBATCH_BODY)' \
 	  --case '$(SBATCH_CASE)' --analysis '$(SBATCH_ANALYSIS)' -- SCENE=$(SCENE) SCENE_FILE=$(SCENE_FILE) \
-	  RESULTS=$(RESULTS) BIN=$(abspath $(BIN)) $(if $(filter undefined,$(origin SEEDS)),,'SEEDS=$(SEEDS)') \
+	  RESULTS=$(RESULTS) BIN=$(abspath $(BIN)) $(if $(filter command line environment,$(origin SEEDS)),'SEEDS=$(SEEDS)') \
 	  THREADS=$(if $(filter command line,$(origin THREADS)),$(THREADS),1)
 
 asan: deps

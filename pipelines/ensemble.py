@@ -14,7 +14,9 @@ The statistics of a sweep over seeds (docs/workflow.md, "Statistics over seeds")
    resamples of whole seeds (every run of a drawn seed enters; a seed drawn twice enters twice).
    With up to 1000 distinct resamples (7 seeds would have 1716) all of them are fitted with their
    multinomial weights (the exact bootstrap distribution), else 1000 are drawn with a fixed seed.
-   The 95 % interval is the 2.5–97.5 % percentile range. One fit per seed alone is recorded too.
+   The 95 % interval is the fit on every run ± t_{0.975, n−1} × the bootstrap standard error
+   (see `interval`); the 2.5–97.5 % percentile range is recorded beside it. One fit per seed
+   alone is recorded too.
    With one seed there is no resampling: the intervals are the fit's own (standard errors).
 
 Every run of the tool (the fit on every run is echoed as `+ command`, like pipelines/timed.py, and
@@ -153,16 +155,26 @@ def bootstrap(tool, seeds, workdir):
     return out, ("exact" if exact else f"Monte Carlo, {BOOTSTRAP_LIMIT} draws")
 
 
-def interval(entries, p):
+def interval(entries, p, value, n):
+    """The 95 % interval of parameter p over n seeds: value ± t_{0.975, n−1} · se, se the bootstrap
+    standard deviation times √(n/(n−1)) (the plug-in bootstrap's variance is (n−1)/n of the sample
+    one); and, for reference, the percentile interval of the bootstrap distribution. The t interval
+    is the one to use with few seeds: the percentile interval of n = 3 is the range of the three
+    single-seed fits, which covers the true value in about 75 % of sweeps, not 95 %
+    (docs/workflow.md, "Statistics over seeds", measured on synthetic sweeps)."""
     ok = [e for e in entries if "refused" not in e and e.get(p) is not None]
-    if not ok:
+    if not ok or value is None:
         return None
     values, weights = [e[p] for e in ok], [e["weight"] for e in ok]
     total = math.fsum(weights)
     mean = math.fsum(v * w for v, w in zip(values, weights)) / total
     sd = math.sqrt(math.fsum(w * (v - mean) ** 2 for v, w in zip(values, weights)) / total)
-    return {"ci95": [stats.weighted_quantile(values, weights, 0.025), stats.weighted_quantile(values, weights, 0.975)],
-            "sd": sd, "mean": mean}
+    se = sd * math.sqrt(n / (n - 1))
+    half = stats.t_quantile(0.975, n - 1) * se
+    return {"ci95": [value - half, value + half], "se": se, "t": stats.t_quantile(0.975, n - 1),
+            "bootstrap_sd": sd, "bootstrap_mean": mean,
+            "percentile95": [stats.weighted_quantile(values, weights, 0.025),
+                             stats.weighted_quantile(values, weights, 0.975)]}
 
 
 def main(argv):
@@ -197,7 +209,7 @@ def main(argv):
                                    "entries": entries}
             master["per_seed"] = per_seed
             for p in PARAMETERS:
-                master[p]["seeds"] = interval(entries, p)
+                master[p]["seeds"] = interval(entries, p, master[p]["value"], len(seeds))
             if refused > 0:
                 master.setdefault("warnings", []).append(
                     f"the fit refused {refused:.1%} (by weight) of the seed resamples; the intervals are over the rest")

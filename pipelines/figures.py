@@ -152,14 +152,20 @@ def master_curve(st, stats_path):
              for c in g for v in c["breakage_ratio"]["values"]] for g in groups.values()]
     entries = [e for e in mcs.get("bootstrap", {}).get("entries", []) if "refused" not in e]
     x_max = vmax * 1.08
+    nseeds = len(st["seeds"])
     curve = []
     for k in range(241):
         v = x_max * k / 240
         p = breakage_model(v * v / 2, mc["f_mat"], mc["w_min"], xk)
         if entries:
+            # The band as the parameters' intervals (pipelines/ensemble.py): P ± t_{0.975, n−1} ×
+            # the bootstrap standard error of P at this v_eq (weighted sd × √(n/(n−1))).
             ps = [breakage_model(v * v / 2, e["f_mat"], e["w_min"], xk) for e in entries]
             ws = [e["weight"] for e in entries]
-            lo, hi = stats.weighted_quantile(ps, ws, 0.025), stats.weighted_quantile(ps, ws, 0.975)
+            mean = math.fsum(q * w for q, w in zip(ps, ws)) / math.fsum(ws)
+            sd = math.sqrt(math.fsum(w * (q - mean) ** 2 for q, w in zip(ps, ws)) / math.fsum(ws))
+            half = stats.t_quantile(0.975, nseeds - 1) * sd * math.sqrt(nseeds / (nseeds - 1))
+            lo, hi = p - half, p + half
         else:
             lo = hi = p
         curve.append(f"{v:.9g} {p:.9g} {lo:.9g} {hi:.9g}")

@@ -239,20 +239,23 @@ def main(argv):
                   f"{f', on all {len(rows)} runs of the {len(seeds)} seeds at once' if several else ''}).", ""]
         if several:
             boot = mcs.get("bootstrap", {})
-            lines += ["The 95 % interval over the seeds is the 2.5–97.5 % percentile range of the same fit on "
-                      f"bootstrap resamples of whole seeds ({boot.get('resamples')} resamples, {boot.get('method')}; "
+            lines += ["The 95 % interval over the seeds is the fit on all runs ± t₀.₉₇₅,ₙ₋₁ × its standard error "
+                      f"over bootstrap resamples of whole seeds ({boot.get('resamples')} resamples, {boot.get('method')}; "
                       "docs/workflow.md, \"Statistics over seeds\"): it includes the packing-to-packing scatter, "
-                      "which the fit's standard error (residuals taken as independent) does not.", "",
-                      "| parameter | fitted (all runs) | standard error (fit) | 95 % interval over seeds | "
-                      "one fit per seed | paper |", "|---|---:|---:|---:|---:|---:|"]
+                      "which the fit's standard error (residuals taken as independent) does not. The bootstrap's "
+                      "2.5–97.5 % percentile range is given beside it (too narrow with few seeds).", "",
+                      "| parameter | fitted (all runs) | standard error (fit) | standard error (seeds) | "
+                      "95 % interval over seeds | bootstrap percentiles | one fit per seed | paper |",
+                      "|---|---:|---:|---:|---:|---:|---:|---:|"]
             per_seed = mcs.get("per_seed", [])
             for key, label, spec in (("f_mat", "f_Mat (kg/(J·m))", ".4g"), ("w_min", "W_m,min (J/kg)", ".4g"),
                                      ("psi", "\\|ψ\\|", ".3g")):
                 s = mcs.get(key, {}).get("seeds")
                 ci = f"[{fmt(s['ci95'][0], spec)}, {fmt(s['ci95'][1], spec)}]" if s else "–"
+                pct = f"[{fmt(s['percentile95'][0], spec)}, {fmt(s['percentile95'][1], spec)}]" if s else "–"
                 each = ", ".join(fmt(e.get(key), spec) if "refused" not in e else "refused" for e in per_seed)
-                lines.append(f"| {label} | {fmt(mc.get(key), spec)} | {fmt(mc.get(key + '_stderr'), '.2g')} | {ci} | "
-                             f"{each or '–'} | {PAPER[key]} |")
+                lines.append(f"| {label} | {fmt(mc.get(key), spec)} | {fmt(mc.get(key + '_stderr'), '.2g')} | "
+                             f"{fmt(s['se'] if s else None, '.2g')} | {ci} | {pct} | {each or '–'} | {PAPER[key]} |")
             lines.append("")
         else:
             lines += ["| parameter | fitted | standard error | paper |", "|---|---:|---:|---:|",

@@ -8,7 +8,8 @@
 #  3. SEEDS="2 1" then makes only seed 2's body and its 6 runs (the top-level files untouched);
 #     the per-case mean, sd and 95 % interval agree with an independent computation (numpy and
 #     the tabulated t quantile), and the exact bootstrap over 2 seeds (resamples {1,1}, {1,2},
-#     {2,2}) gives the range of the three fits as the interval;
+#     {2,2}) gives the range of the three fits as its percentile interval and the value ±
+#     t(0.975, 1) × its standard error as the 95 % interval;
 #  4. switching SEEDS back redoes only the statistics, figures and report;
 #  5. a sweep too small for the master curve (2 speeds at 90° and 45°) still gets its figures and
 #     a report that says why there is no master curve;
@@ -122,10 +123,18 @@ for p in ("f_mat", "w_min", "psi"):
     e11 = next(e for e in entries if e["seeds"] == [1, 1])
     assert abs(e11[p] - seed1[p]) <= 1e-6 * abs(seed1[p]) + 1e-9, (p, e11[p], seed1[p])
     # The 2.5 % and 97.5 % points of three values of weight 1/4, 1/2, 1/4 are their min and max.
-    values = [e[p] for e in entries]
-    lo, hi = mc[p]["seeds"]["ci95"]
-    assert lo == min(values) and hi == max(values), (p, lo, hi, values)
+    values = np.array([e[p] for e in entries])
+    weights = np.array([e["weight"] for e in entries])
+    lo, hi = mc[p]["seeds"]["percentile95"]
+    assert lo == values.min() and hi == values.max(), (p, lo, hi, values)
     assert mc[p]["value"] == both[p]
+    # The interval: value ± t(0.975, 1) · se, se = weighted sd of the resamples · √(2/1)
+    # (recomputed here with numpy; tolerance 1e-9 relative, a few ulps of t and the sums).
+    mean = np.sum(weights * values)
+    se = math.sqrt(np.sum(weights * (values - mean) ** 2)) * math.sqrt(2)
+    lo, hi = mc[p]["seeds"]["ci95"]
+    scale = 1e-9 * (abs(both[p]) + t975_1 * se)
+    assert abs(lo - (both[p] - t975_1 * se)) <= scale and abs(hi - (both[p] + t975_1 * se)) <= scale, (p, lo, hi)
 EOF
 grep -q "| case | v (m/s) | θ (°) | seeds | damage ratio | ± (95 %) | sd |" "$R/report.md" || fail "report.md: no ± table"
 grep -q "95 % interval over seeds" "$R/report.md" || fail "report.md: no master-curve intervals"

@@ -81,3 +81,10 @@ foreach(file ${reference_files})
   add_test(NAME ${law} COMMAND reference_runner ${file})
   set_tests_properties(${law} PROPERTIES LABELS reference)
 endforeach()
+
+# The single-node SLURM test (root, slurm-wlm and munge; a few minutes): labels slurm and slow, so
+# the default suite (ctest -LE slow) leaves it out; run it with ctest -L slurm or
+# make -f Makefile.workflow test-slurm.
+add_test(NAME slurm:cluster COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/slurm/cluster.sh ${CMAKE_BINARY_DIR}/bin
+                                    ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm:cluster PROPERTIES LABELS "slurm;slow" TIMEOUT 1800)

@@ -41,26 +41,37 @@ SimulateReport run_simulate(const Scene& scene, const SimulateRequest& request) 
                              : (!request.checkpoint.empty() && std::filesystem::exists(request.checkpoint))
                                  ? request.checkpoint
                                  : std::string();
-  if (!resume.empty()) {
-    const H5Reader in(resume);
+  auto resume_from = [&](const std::string& file) {
+    const H5Reader in(file);
     const auto kind = in.attr_string("kind");
     if (!kind || *kind != "simulate checkpoint")
-      throw InputError(resume + ": not a simulate checkpoint (root attribute kind)");
+      throw InputError(file + ": not a simulate checkpoint (root attribute kind)");
     for (auto [name, value] : {std::pair{"velocity", setup.velocity}, {"angle_deg", setup.angle_deg}}) {
       const auto got = in.attr_f64(name);
       if (!got || *got != value)
-        throw InputError(resume + ": attribute " + name + ": the checkpoint's run had " +
+        throw InputError(file + ": attribute " + name + ": the checkpoint's run had " +
                          (got ? std::to_string(*got) : std::string("none")) + ", this run " + std::to_string(value));
     }
     const auto sha = in.attr_string("scene_sha256");
     if (!sha || *sha != scene.sha256)
-      throw InputError(resume + ": attribute scene_sha256: the checkpoint is of another scene file");
+      throw InputError(file + ": attribute scene_sha256: the checkpoint is of another scene file");
     const Vec3Array x0 = engine.initial_position();
     engine.load_state(in, "/state");
     if (engine.initial_position() != x0)
-      throw InputError(resume + ": dataset /state/particles/initial_position: the checkpoint is of another assembly");
+      throw InputError(file + ": dataset /state/particles/initial_position: the checkpoint is of another assembly");
     if (snapshots) snapshots->restore(in.read_f64("/snapshots/time"));
     r.resumed_at_step = engine.steps();
+  };
+  if (!request.restart.empty()) {
+    resume_from(request.restart);  // asked for: a checkpoint that does not fit is an error
+  } else if (!resume.empty()) {
+    try {  // found: one of another run (a changed scene or assembly) is left and the run starts at t = 0
+      resume_from(resume);
+    } catch (const InputError& e) {
+      r.ignored_checkpoint = e.what();
+      engine = impact_engine(scene, assembly, setup);
+      if (snapshots) snapshots->restore({});
+    }
   }
   auto write_checkpoint = [&] {
     H5Writer out(request.checkpoint);

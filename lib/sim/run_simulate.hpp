@@ -31,6 +31,7 @@ struct SimulateReport {
   std::int64_t steps_planned = 0;
   std::int64_t resumed_at_step = 0;  // > 0 when the run continued from a checkpoint
   std::int64_t checkpoints = 0;      // checkpoints written
+  std::string ignored_checkpoint;    // why a found --checkpoint file did not fit this run (it is overwritten)
 };
 
 SimulateReport run_simulate(const Scene& scene, const SimulateRequest& request);

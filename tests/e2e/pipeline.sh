@@ -54,11 +54,11 @@ dag -j2 >"$WORK/run3.log" 2>&1 || fail "rerun after deleting $victim/impact.h5 f
 snapshot "$WORK/s3"
 changed "$WORK/s2" "$WORK/s3" >"$WORK/changed3"
 for f in ./$victim/impact.h5 ./$victim/fragments.h5 ./$victim/sizes.h5 ./$victim/psd.json ./master-curve.json \
-  ./figures/fig13_damage_ratio.png ./figures/fig17_size_distribution.png ./figures/fig18_breakage_ratio.png \
+  ./statistics.json ./figures/fig13_damage_ratio.png ./figures/fig17_size_distribution.png ./figures/fig18_breakage_ratio.png \
   ./figures/fig19_damage_vs_breakage.png ./figures/fig20_master_curve.png ./report.md; do
   grep -qxF "$f" "$WORK/changed3" || fail "deleting $victim/impact.h5 did not remake $f"
 done
-outside=$(grep -v -e "^\./$victim/" -e '^\./master-curve\.' -e '^\./report\.md$' -e '^\./figures/' "$WORK/changed3";
+outside=$(grep -v -e "^\./$victim/" -e '^\./master-curve\.' -e '^\./statistics\.json$' -e '^\./report\.md$' -e '^\./figures/' "$WORK/changed3";
   grep -e '^\./figures/fig05' "$WORK/changed3")
 [ -z "$outside" ] || fail "deleting $victim/impact.h5 also remade: $outside"
 [ "$(grep -c 'bin/simulate ' "$WORK/run3.log")" = 1 ] || fail "deleting one impact.h5 ran simulate $(grep -c 'bin/simulate ' "$WORK/run3.log") times"
@@ -86,7 +86,10 @@ grep -q "fit-ellipsoid: error: " "$WORK/run4.log" || fail "fit-ellipsoid's error
 leftovers=$(find "$R" -name '*.tmp.*')
 [ -z "$leftovers" ] || fail "temporary files left behind: $leftovers"
 snapshot "$WORK/s5"
-[ -z "$(changed "$WORK/s4" "$WORK/s5")" ] || fail "the failed run changed: $(changed "$WORK/s4" "$WORK/s5" | head)"
+# Only the killed simulate's checkpoint may appear (not a target: make reruns the case, and a
+# checkpoint of another run - this one had another end time - is set aside with a warning).
+changes=$(changed "$WORK/s4" "$WORK/s5" | grep -v "/$killed/impact.checkpoint.h5$")
+[ -z "$changes" ] || fail "the failed run changed: $(echo "$changes" | head)"
 dag -q && fail "make -q says up to date with two targets missing"
 dag -j2 >"$WORK/run5.log" 2>&1 || { fail "resume failed:"; tail -20 "$WORK/run5.log"; }
 snapshot "$WORK/s6"
@@ -95,7 +98,7 @@ for f in ./$killed/impact.h5 ./$killed/psd.json ./$refit/sizes.h5 ./$refit/psd.j
   grep -qxF "$f" "$WORK/changed6" || fail "resume did not remake $f"
 done
 grep -qxF "./$refit/impact.h5" "$WORK/changed6" && fail "resume reran simulate of $refit (only its sizes.h5 was missing)"
-outside=$(grep -v -e "^\./$killed/" -e "^\./$refit/" -e '^\./master-curve\.' -e '^\./report\.md$' -e '^\./figures/' \
+outside=$(grep -v -e "^\./$killed/" -e "^\./$refit/" -e '^\./master-curve\.' -e '^\./statistics\.json$' -e '^\./report\.md$' -e '^\./figures/' \
   "$WORK/changed6")
 [ -z "$outside" ] || fail "resume also remade: $outside"
 dag -q || fail "make -q: not up to date after the resume"
@@ -106,7 +109,7 @@ sleep 0.01
 touch "$WORK/e2e.json"
 dag -j2 >"$WORK/run6.log" 2>&1 || fail "rerun after touching the scene failed"
 snapshot "$WORK/s7"
-stale=$(join "$WORK/s6" "$WORK/s7" | awk '$2 == $3 && $1 !~ /\.(vtu|pvd|time\.json|dat|vars\.gp)$/ { print $1 }')
+stale=$(join "$WORK/s6" "$WORK/s7" | awk '$2 == $3 && $1 !~ /\.(vtu|pvd|time\.json|dat|vars\.gp)$/ && $1 != "./seeds.txt" { print $1 }')
 [ -z "$stale" ] || fail "touching the scene did not remake: $stale"
 for tool in pack bond simulate label-fragments fit-ellipsoid size-distribution fit-master-curve; do
   n=$(grep -c "bin/$tool " "$WORK/run6.log")

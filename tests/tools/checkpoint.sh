@@ -47,6 +47,13 @@ if [ -e c.h5 ]; then
   [ $rc = 2 ] || fail "another run's checkpoint: exit $rc, expected 2"
   grep -q "simulate: error: .*c.h5: attribute velocity" err || fail "message does not name the attribute: $(cat err)"
   [ ! -e part.h5 ] || fail "output written from another run's checkpoint"
+  # Found rather than asked for (the workflow's --checkpoint): the run warns, starts at t = 0 and
+  # ends as the uninterrupted one.
+  "${RUN[@]}" --threads 1 -o part.h5 --checkpoint c.h5 --checkpoint-interval 5e-5 >out 2>err ||
+    fail "a stale --checkpoint stopped the run: $(cat err)"
+  grep -q "simulate: warning: started at t = 0: .*attribute velocity" err || fail "no warning for a stale checkpoint: $(cat err)"
+  /usr/bin/python3 "$SRC/scripts/compare-results" whole.h5 part.h5 >cmp 2>&1 || fail "fresh run after a stale checkpoint differs"
+  [ ! -e c.h5 ] || fail "the stale checkpoint was left behind"
 else
   fail "no checkpoint of the other run"
 fi

@@ -104,6 +104,8 @@ int main(int argc, char** argv) {
       return cli::summary("simulate", loading_summary(lr, cli::seconds_since(start)));
     }
     const SimulateReport r = run_simulate(scene, request);
+    if (!r.ignored_checkpoint.empty())
+      std::cerr << "simulate: warning: started at t = 0: " << r.ignored_checkpoint << "\n";
     if (r.resumed_at_step > 0)
       std::cerr << "simulate: resumed from a checkpoint at step " << thousands(r.resumed_at_step) << "\n";
     const double seconds = cli::seconds_since(start);

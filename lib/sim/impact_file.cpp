@@ -18,22 +18,7 @@ std::vector<double> column(const std::vector<T>& samples, F field) {
 }
 }  // namespace
 
-void write_impact(const std::string& path, const Engine& e, const ImpactSetup& setup, const Provenance& provenance,
-                  const std::string& physics_terms) {
-  H5Writer out(path);
-  provenance.write(out);
-  out.attr("time_step", e.time_step());
-  out.attr("time_step_bond", e.time_step_bounds().bond);
-  out.attr("time_step_rotational", e.time_step_bounds().rotational);
-  out.attr("time_step_rayleigh", e.time_step_bounds().rayleigh);
-  out.attr("velocity", setup.velocity);
-  out.attr("angle_deg", setup.angle_deg);
-  out.attr("end_time", e.time());
-  out.attr("steps", e.steps());
-  out.attr("max_energy_error", e.max_energy_error());
-  out.attr("neighbor_rebuilds", e.neighbor_rebuilds());
-  out.attr("physics_terms", physics_terms);
-
+void write_run_state(H5Writer& out, const Engine& e) {
   out.write_vec3("/particles/position", e.position());
   out.write_f64("/particles/radius", e.radius());
   out.write_f64("/particles/mass", e.mass());
@@ -65,7 +50,26 @@ void write_impact(const std::string& path, const Engine& e, const ImpactSetup& s
   out.write_f64("/history/broken_compression", column(h, [](const HistorySample& s) { return s.broken_compression; }));
   out.write_f64("/history/broken_shear", column(h, [](const HistorySample& s) { return s.broken_shear; }));
   out.write_f64("/history/contacts", column(h, [](const HistorySample& s) { return s.contacts; }));
-  out.write_f64("/history/plate_force", column(h, [](const HistorySample& s) { return s.plate_force; }));
+}
+
+void write_impact(const std::string& path, const Engine& e, const ImpactSetup& setup, const Provenance& provenance,
+                  const std::string& physics_terms) {
+  H5Writer out(path);
+  provenance.write(out);
+  out.attr("time_step", e.time_step());
+  out.attr("time_step_bond", e.time_step_bounds().bond);
+  out.attr("time_step_rotational", e.time_step_bounds().rotational);
+  out.attr("time_step_rayleigh", e.time_step_bounds().rayleigh);
+  out.attr("velocity", setup.velocity);
+  out.attr("angle_deg", setup.angle_deg);
+  out.attr("end_time", e.time());
+  out.attr("steps", e.steps());
+  out.attr("max_energy_error", e.max_energy_error());
+  out.attr("neighbor_rebuilds", e.neighbor_rebuilds());
+  out.attr("physics_terms", physics_terms);
+
+  write_run_state(out, e);
+  out.write_f64("/history/plate_force", column(e.history(), [](const HistorySample& s) { return s.plate_force; }));
   out.commit();
 }
 

@@ -10,6 +10,11 @@
 
 namespace dembreak {
 
+/// The datasets a run's output shares with every other (impact.h5, test.h5): /particles/*,
+/// /initial/position, /bonds/*, /energy/* and /history/* but /history/plate_force
+/// (docs/file-formats.md).
+void write_run_state(H5Writer& out, const Engine& engine);
+
 /// Writes the final state, bond state, energy and history series, /initial/position and the
 /// provenance with time_step, velocity, angle_deg, end_time and steps, and `physics_terms` (the
 /// --explain text) as attributes (atomic).

@@ -20,14 +20,6 @@ namespace {
 /// The Brazilian set-up's rotation about y by +90°: the cylinder axis z goes onto x.
 Vec3 axis_onto_x(const Vec3& v) { return Vec3(v.z(), v.y(), -v.x()); }
 
-template <class T, class F>
-std::vector<double> column(const std::vector<T>& samples, F field) {
-  std::vector<double> out;
-  out.reserve(samples.size());
-  for (const auto& s : samples) out.push_back(static_cast<double>(field(s)));
-  return out;
-}
-
 }  // namespace
 
 LoadingModel make_loading(const Scene& scene, const Assembly& a) {
@@ -192,36 +184,9 @@ LoadingReport run_loading(const Scene& scene, const LoadingRequest& rq) {
   out.write_f64("/loading/force_bottom", rec.force_bottom);
 
   const Engine& e = engine;
-  out.write_vec3("/particles/position", e.position());
-  out.write_f64("/particles/radius", e.radius());
-  out.write_f64("/particles/mass", e.mass());
-  out.write_vec3("/particles/velocity", e.velocity());
-  out.write_vec3("/particles/angular_velocity", e.angular_velocity());
-  out.write_f64("/particles/damage_ratio", particle_damage_ratio(e.radius().size(), e.bond_pairs(), e.intact()));
-  out.write_vec3("/initial/position", e.initial_position());
-  out.write_i64("/bonds/particles", e.bond_pairs(), 2);
-  out.write_f64("/bonds/radius", e.bond_radius());
-  out.write_f64("/bonds/length", e.bond_length());
-  out.write_u8("/bonds/intact", e.intact());
-  out.write_i8("/bonds/failure_mode", e.failure_mode());
-  out.write_f64("/bonds/break_time", e.break_time());
-  out.write_f64("/bonds/stress_ratio", e.stress_ratio());
-  const auto& en = e.energy();
-  out.write_f64("/energy/time", column(en, [](const EnergySample& s) { return s.time; }));
-  out.write_f64("/energy/kinetic", column(en, [](const EnergySample& s) { return s.kinetic; }));
-  out.write_f64("/energy/bond", column(en, [](const EnergySample& s) { return s.bond; }));
-  out.write_f64("/energy/contact", column(en, [](const EnergySample& s) { return s.contact; }));
-  out.write_f64("/energy/dissipated", column(en, [](const EnergySample& s) { return s.dissipated; }));
-  out.write_f64("/energy/work", column(en, [](const EnergySample& s) { return s.work; }));
-  out.write_f64("/energy/total", column(en, [](const EnergySample& s) { return s.total; }));
-  const auto& h = e.history();
-  out.write_f64("/history/time", column(h, [](const HistorySample& s) { return s.time; }));
-  out.write_f64("/history/broken_tension", column(h, [](const HistorySample& s) { return s.broken_tension; }));
-  out.write_f64("/history/broken_compression", column(h, [](const HistorySample& s) { return s.broken_compression; }));
-  out.write_f64("/history/broken_shear", column(h, [](const HistorySample& s) { return s.broken_shear; }));
-  out.write_f64("/history/contacts", column(h, [](const HistorySample& s) { return s.contacts; }));
+  write_run_state(out, e);
+  if (snapshots) snapshots->finish();  // before test.h5: make keys on test.h5 alone
   out.commit();
-  if (snapshots) snapshots->finish();
 
   LoadingReport rep;
   rep.steps = e.steps();

@@ -20,9 +20,14 @@ ours=0 hdf5=0
 for f in "$WORK"/crash-* "$WORK"/leak-* "$WORK"/timeout-* "$WORK"/oom-*; do
   [ -e "$f" ] || continue
   ASAN_OPTIONS=fast_unwind_on_malloc=0 "$H" -timeout=20 -rss_limit_mb=2048 "$f" >"$f.report" 2>&1
-  frame=$(grep -E "^    #[0-9]+ " "$f.report" |
-    grep -vE "__interceptor_|__asan|__sanitizer|__lsan|__ubsan| in malloc | in calloc | in realloc | in operator new|fuzzer::|libclang_rt|compiler-rt" |
-    head -n 1)
+  frames=$(grep -E "^    #[0-9]+ " "$f.report" |
+    grep -vE "__interceptor_|__asan|__sanitizer|__lsan|__ubsan| in malloc | in calloc | in realloc | in operator new|fuzzer::|libclang_rt|compiler-rt")
+  frame=$(echo "$frames" | head -n 1)
+  # A timeout's innermost frame is wherever the alarm found the thread (often libc): it is inside
+  # libhdf5 when libhdf5 is anywhere on that stack.
+  case $(basename "$f") in
+    timeout-*) if echo "$frames" | grep -q "libhdf5"; then frame=$(echo "$frames" | grep -m1 "libhdf5"); fi ;;
+  esac
   if [ -z "$frame" ]; then
     : # passes on replay (a timeout under load)
   elif echo "$frame" | grep -q "libhdf5"; then

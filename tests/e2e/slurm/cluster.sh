@@ -135,7 +135,10 @@ chmod +x "$WORK/die.sh"
 grep -q "2 bodies (0 to make), 12 runs (1 to make)" "$WORK/die.log" || fail "after deleting one run, not exactly 1 run submitted: $(grep '^slurm:' "$WORK/die.log" | head -1)"
 grep -q "slurm.py: error: jobs did not complete" "$WORK/die.log" || fail "no clear message for the failed job: $(tail -2 "$WORK/die.log")"
 grep -q "CANCELLED" "$WORK/die.log" || fail "the analysis job was not cancelled after the failed task"
-[ -z "$(ls -A "$WORK/array/$victim" 2>/dev/null)" ] || fail "the killed run left files: $(ls "$WORK/array/$victim")"
+# Nothing make would take as done: at most the killed simulate's checkpoint (of another end time,
+# so the resubmitted task sets it aside with a warning and starts at t = 0).
+left=$(ls -A "$WORK/array/$victim" 2>/dev/null | grep -vx "impact.checkpoint.h5")
+[ -z "$left" ] || fail "the killed run left files: $left"
 [ -z "$(find "$WORK/array" -name '*.tmp.*')" ] || fail "temporary files left: $(find "$WORK/array" -name '*.tmp.*')"
 dag -q RESULTS="$WORK/array" && fail "make -q says up to date with a run missing"
 dag slurm SLURM_WAIT=1 RESULTS="$WORK/array" >"$WORK/resubmit.log" 2>&1 || { fail "resubmission failed:"; tail -20 "$WORK/resubmit.log"; }

@@ -33,7 +33,7 @@ $(error SEEDS: a seed is given twice, got "$(SEEDS)")
 endif
 endif
 
-.PHONY: all build deps test test-slow test-slurm asan clean pipeline sweep figures report case master-curve slurm
+.PHONY: all build deps test test-slow test-slurm asan fuzz-smoke clean pipeline sweep figures report case master-curve slurm
 .DELETE_ON_ERROR:
 
 # The DAG targets first build the tools, then run the DAG in a second make, so that the DAG sees
@@ -93,6 +93,11 @@ asan: deps
 	cmake --preset asan >/dev/null
 	cmake --build build-asan -j$(JOBS) | grep -E 'warning|error' || true
 	ctest --preset asan -j$(JOBS) --output-on-failure
+
+# libFuzzer smoke run of every reader harness (tests/fuzz; docs/testing.md, "Fuzzing"): a clang
+# ASan+UBSan build in build-fuzz/, then 15 s of each harness from its seeds (CTest label fuzz).
+fuzz-smoke: deps
+	JOBS=$(JOBS) scripts/fuzz-smoke
 
 include pipelines/pipeline.mk
 include pipelines/convergence.mk

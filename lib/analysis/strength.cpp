@@ -103,24 +103,25 @@ nlohmann::json run_measure_strength(const std::string& path, const std::string& 
   const auto modes = read_failure_mode(in, state.bond_count());
   const BondCounts bonds = count_bonds(state.intact, modes);
 
-  nlohmann::json j;
-  j["type"] = g.type;
-  j["specimen"] = {{"diameter", g.diameter}, {"length", g.length}, {"platen_gap", g.platen_gap},
-                   {"particles", state.particle_count()}};
-  j["strength_name"] = g.type == "uniaxial" ? "UCS" : "BTS";
-  j["strength"] = r.strength;
-  j["peak_force"] = r.peak_force;
-  j["peak_time"] = r.peak_time;
-  j["peak_displacement"] = r.peak_displacement;
-  j["strain_at_peak"] = r.strain_at_peak;
-  j["force_top_at_peak"] = r.force_top_at_peak;
-  j["force_bottom_at_peak"] = r.force_bottom_at_peak;
-  j["force_imbalance_at_peak"] = r.force_imbalance_at_peak;
-  j["displacement_at_half_peak"] = r.displacement_at_half_peak;
-  j["secant_stiffness"] = r.secant_stiffness;
-  j["secant_modulus"] = r.secant_modulus ? nlohmann::json(*r.secant_modulus) : nlohmann::json(nullptr);
-  j["final_force_fraction"] = r.final_force_fraction;
-  j["samples"] = s.time.size();
+  nlohmann::json j = {
+      {"type", g.type},
+      {"specimen",
+       {{"diameter", g.diameter}, {"length", g.length}, {"platen_gap", g.platen_gap}, {"particles", state.particle_count()}}},
+      {"strength_name", g.type == "uniaxial" ? "UCS" : "BTS"},
+      {"strength", r.strength},
+      {"peak_force", r.peak_force},
+      {"peak_time", r.peak_time},
+      {"peak_displacement", r.peak_displacement},
+      {"strain_at_peak", r.strain_at_peak},
+      {"force_top_at_peak", r.force_top_at_peak},
+      {"force_bottom_at_peak", r.force_bottom_at_peak},
+      {"force_imbalance_at_peak", r.force_imbalance_at_peak},
+      {"displacement_at_half_peak", r.displacement_at_half_peak},
+      {"secant_stiffness", r.secant_stiffness},
+      {"secant_modulus", r.secant_modulus ? nlohmann::json(*r.secant_modulus) : nlohmann::json(nullptr)},
+      {"final_force_fraction", r.final_force_fraction},
+      {"samples", s.time.size()},
+  };
   j["bonds"] = {{"initial", bonds.initial}, {"broken", bonds.broken}, {"tension", bonds.tension},
                 {"compression", bonds.compression}, {"shear", bonds.shear}};
   auto opt = [&](const char* name) { auto v = in.attr_f64(name); return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };

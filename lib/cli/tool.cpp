@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "core/errors.hpp"
+#include "core/format.hpp"
 #include "dembreak/version.hpp"
 #include "io/atomic_file.hpp"
 
@@ -106,6 +107,14 @@ int Tool::run(int argc, char** argv, const std::function<void()>& body) {
     std::cerr << name_ << ": error: " << e.what() << "\n";
     return 1;
   }
+}
+
+int Tool::run_summarised(int argc, char** argv, const std::function<std::string()>& body) {
+  return run(argc, argv, [&] {
+    const auto start = std::chrono::steady_clock::now();
+    const std::string text = body();
+    summary(name_, text + ", " + sig(seconds_since(start)) + " s");
+  });
 }
 
 void summary(const std::string& tool, const std::string& text) {

@@ -49,6 +49,9 @@ class Tool {
   /// written (exit 2 naming the path when not: a mistyped folder is found before the work, not
   /// after it), then runs `body`; returns the exit code. Exit codes are listed in --help.
   int run(int argc, char** argv, const std::function<void()>& body);
+  /// `run` for a tool whose body returns its one-line summary: prints `<tool>: <summary>, <t> s`
+  /// on stdout, t the body's wall time.
+  int run_summarised(int argc, char** argv, const std::function<std::string()>& body);
 
  private:
   std::string name_;

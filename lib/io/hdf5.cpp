@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "core/errors.hpp"
+#include "core/format.hpp"
 
 namespace dembreak {
 namespace {
@@ -31,7 +32,28 @@ std::string dims_text(const std::vector<hsize_t>& d) {
   return s.empty() ? "scalar" : s;
 }
 
+/// zlib's largest compression ratio (RFC 1950/1951: a run is coded in at least ~1 bit per 258
+/// bytes, 1032:1); a filtered dataset cannot hold more data than this times the file's size.
+constexpr double kMaxCompression = 1032;
+
 }  // namespace
+
+void H5Reader::check_extent(hid_t d, const std::string& dataset, const std::vector<hsize_t>& dims) const {
+  // A corrupt header can claim any extent; the data must fit in the file (stored as it is, or at
+  // best compressed), else the read would ask for memory the file cannot fill.
+  hsize_t file_bytes = 0;
+  H5Fget_filesize(file_, &file_bytes);
+  Handle type{H5Dget_type(d), H5Tclose};
+  double bytes = static_cast<double>(H5Tget_size(type.id));
+  for (auto n : dims) bytes *= static_cast<double>(n);
+  Handle plist{H5Dget_create_plist(d), H5Pclose};
+  const bool filtered = plist.id >= 0 && H5Pget_layout(plist.id) == H5D_CHUNKED && H5Pget_nfilters(plist.id) > 0;
+  const double limit = static_cast<double>(file_bytes) * (filtered ? kMaxCompression : 1.0);
+  if (bytes > limit)
+    throw InputError(path_ + ": dataset " + dataset + ": shape " + dims_text(dims) + " needs " +
+                     sig(bytes) + " bytes, more than the file of " +
+                     std::to_string(file_bytes) + " bytes holds (corrupt file)");
+}
 
 H5Reader::H5Reader(const std::string& path) : path_(path) {
   silence_hdf5();
@@ -95,6 +117,7 @@ std::vector<double> H5Reader::read_f64(const std::string& dataset, std::int64_t 
   if (expected >= 0 && dims[0] != static_cast<hsize_t>(expected))
     throw InputError(path_ + ": dataset " + dataset + ": must have " + std::to_string(expected) +
                      " entries, has " + std::to_string(dims[0]));
+  check_extent(d.id, dataset, dims);
   std::vector<double> out(dims[0]);
   if (!out.empty() && H5Dread(d.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
     throw InputError(path_ + ": dataset " + dataset + ": read failed");
@@ -112,6 +135,7 @@ Vec3Array H5Reader::read_vec3(const std::string& dataset, std::int64_t expected)
   if (expected >= 0 && dims[0] != static_cast<hsize_t>(expected))
     throw InputError(path_ + ": dataset " + dataset + ": must have " + std::to_string(expected) + " rows, has " +
                      std::to_string(dims[0]));
+  check_extent(d.id, dataset, dims);
   std::vector<double> flat(dims[0] * 3);
   if (!flat.empty() && H5Dread(d.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, flat.data()) < 0)
     throw InputError(path_ + ": dataset " + dataset + ": read failed");
@@ -133,6 +157,7 @@ std::vector<std::int64_t> H5Reader::read_int(const std::string& dataset, std::in
   if (expected_rows >= 0 && dims[0] != static_cast<hsize_t>(expected_rows))
     throw InputError(path_ + ": dataset " + dataset + ": must have " + std::to_string(expected_rows) + " rows, has " +
                      std::to_string(dims[0]));
+  check_extent(d.id, dataset, dims);
   std::vector<std::int64_t> out(dims[0] * static_cast<hsize_t>(cols));
   if (!out.empty() && H5Dread(d.id, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
     throw InputError(path_ + ": dataset " + dataset + ": read failed");
@@ -176,6 +201,11 @@ std::optional<std::string> H5Reader::attr_string(const std::string& name) const 
     return s;
   }
   const std::size_t n = H5Tget_size(type.id);
+  hsize_t file_bytes = 0;
+  H5Fget_filesize(file_, &file_bytes);
+  if (n > file_bytes)
+    throw InputError(path_ + ": attribute " + name + ": a string of " + std::to_string(n) + " bytes in a file of " +
+                     std::to_string(file_bytes) + " (corrupt file)");
   std::string s(n, '\0');
   if (H5Aread(a.id, type.id, s.data()) < 0) throw InputError(path_ + ": attribute " + name + ": read failed");
   s.resize(std::strlen(s.c_str()));

@@ -52,6 +52,7 @@ class H5Reader {
 
  private:
   hid_t open_dataset(const std::string& dataset) const;
+  void check_extent(hid_t d, const std::string& dataset, const std::vector<hsize_t>& dims) const;
   std::string path_;
   hid_t file_ = -1;
 };

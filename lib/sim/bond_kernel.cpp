@@ -12,6 +12,15 @@ ebpm::Dof12 BondState::load(std::size_t k) const {
   return {fa0[k], fa1[k], fa2[k], ma0[k], ma1[k], ma2[k], -fa0[k], -fa1[k], -fa2[k], -ma0[k], mb1[k], mb2[k]};
 }
 
+void BondState::set_frame(std::size_t k, const ebpm::Frame& f) {
+  fx0[k] = f.x[0];
+  fx1[k] = f.x[1];
+  fx2[k] = f.x[2];
+  fy0[k] = f.y[0];
+  fy1[k] = f.y[1];
+  fy2[k] = f.y[2];
+}
+
 void BondState::set_load(std::size_t k, const Dof12& F) {
   fa0[k] = F[0];
   fa1[k] = F[1];
@@ -53,13 +62,7 @@ BondState make_bond_state(const BondSet& bonds) {
     s.s_tensile[k] = bonds.strength[k].tensile;
     s.s_compressive[k] = bonds.strength[k].compressive;
     s.s_shear[k] = bonds.strength[k].shear;
-    const ebpm::Frame& f = bonds.frame[k];
-    s.fx0[k] = f.x[0];
-    s.fx1[k] = f.x[1];
-    s.fx2[k] = f.x[2];
-    s.fy0[k] = f.y[0];
-    s.fy1[k] = f.y[1];
-    s.fy2[k] = f.y[2];
+    s.set_frame(k, bonds.frame[k]);
   }
   return s;
 }
@@ -326,12 +329,7 @@ void advance_bond_scalar(BondState& s, std::size_t k, const Vec3Array& x, const 
   Dof12 F = s.load(k);
   const Dof12 du =
       ebpm::advance(s.stiffness[k], frame, F, (x[j] - x[i]).normalized(), dt * v[i], dt * v[j], dt * w[i], dt * w[j]);
-  s.fx0[k] = frame.x[0];
-  s.fx1[k] = frame.x[1];
-  s.fx2[k] = frame.x[2];
-  s.fy0[k] = frame.y[0];
-  s.fy1[k] = frame.y[1];
-  s.fy2[k] = frame.y[2];
+  s.set_frame(k, frame);
   s.set_load(k, F);
   double ratio = 0;
   const FailureMode mode = ebpm::failure(ebpm::stresses(s.stiffness[k], F), s.strength(k), &ratio);
@@ -339,13 +337,9 @@ void advance_bond_scalar(BondState& s, std::size_t k, const Vec3Array& x, const 
   double hw = 0;
   for (std::size_t q = 0; q < 12; ++q) hw += F[q] * du[q];
   s.half_work[k] = hw;
-  if (mode != FailureMode::intact) {
-    s.oa_f0[k] = s.oa_f1[k] = s.oa_f2[k] = 0;
-    s.oa_m0[k] = s.oa_m1[k] = s.oa_m2[k] = 0;
-    s.ob_m0[k] = s.ob_m1[k] = s.ob_m2[k] = 0;
-    return;
-  }
-  const ebpm::EndLoads loads = ebpm::end_loads(frame, F);
+  // A broken bond holds no load.
+  const ebpm::EndLoads loads = mode == FailureMode::intact ? ebpm::end_loads(frame, F)
+                                                                    : ebpm::EndLoads{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
   s.oa_f0[k] = loads.force_a[0];
   s.oa_f1[k] = loads.force_a[1];
   s.oa_f2[k] = loads.force_a[2];

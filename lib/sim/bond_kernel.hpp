@@ -53,6 +53,7 @@ struct BondState {
   /// The local loads of bond k as ebpm's 12 components.
   ebpm::Dof12 load(std::size_t k) const;
   void set_load(std::size_t k, const ebpm::Dof12& F);
+  void set_frame(std::size_t k, const ebpm::Frame& f);
   ebpm::Frame frame(std::size_t k) const { return {Vec3(fx0[k], fx1[k], fx2[k]), Vec3(fy0[k], fy1[k], fy2[k])}; }
   ebpm::Strengths strength(std::size_t k) const { return {s_tensile[k], s_compressive[k], s_shear[k]}; }
 };

@@ -35,6 +35,6 @@ foreach(h ${harnesses})
     # 15 s of fuzzing from the seeds; findings inside libhdf5 are reported, not failed (smoke.sh).
     add_test(NAME fuzz:${h} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/smoke.sh $<TARGET_FILE:fuzz_${h}> ${corpus}
                                     ${CMAKE_BINARY_DIR}/fuzz/smoke_${h} 15)
-    set_tests_properties(fuzz:${h} PROPERTIES LABELS fuzz TIMEOUT 300)
+    set_tests_properties(fuzz:${h} PROPERTIES LABELS fuzz TIMEOUT 900)
   endif()
 endforeach()

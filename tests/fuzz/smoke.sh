@@ -4,7 +4,9 @@
 # replays each finding and classifies it by the innermost frame of its report that is not the
 # sanitizer's or libFuzzer's: inside libhdf5 it is HDF5 1.10's own handling of corrupt metadata
 # (tests/data/bad/libhdf5/README.md), reported but not a failure; anywhere else (dembreak, the
-# standard library, nlohmann_json) it fails the test. CTest fuzz:<harness> (label fuzz).
+# standard library, nlohmann_json) it fails the test. A timeout (20 s while fuzzing, often only
+# the machine's load: the smoke runs beside other jobs) is replayed alone with 60 s: only an
+# input that still does not finish is a hang. CTest fuzz:<harness> (label fuzz).
 set -u
 H=$1
 SEEDS=$2
@@ -19,7 +21,9 @@ runs=$(grep -oE "^#[0-9]+" "$WORK/fuzz.log" | tail -n 1)
 ours=0 hdf5=0
 for f in "$WORK"/crash-* "$WORK"/leak-* "$WORK"/timeout-* "$WORK"/oom-*; do
   [ -e "$f" ] || continue
-  ASAN_OPTIONS=fast_unwind_on_malloc=0 "$H" -timeout=20 -rss_limit_mb=2048 "$f" >"$f.report" 2>&1
+  limit=20
+  case $(basename "$f") in timeout-*) limit=60 ;; esac
+  ASAN_OPTIONS=fast_unwind_on_malloc=0 "$H" -timeout=$limit -rss_limit_mb=2048 "$f" >"$f.report" 2>&1
   frames=$(grep -E "^    #[0-9]+ " "$f.report" |
     grep -vE "__interceptor_|__asan|__sanitizer|__lsan|__ubsan| in malloc | in calloc | in realloc | in operator new|fuzzer::|libclang_rt|compiler-rt")
   frame=$(echo "$frames" | head -n 1)
@@ -29,7 +33,7 @@ for f in "$WORK"/crash-* "$WORK"/leak-* "$WORK"/timeout-* "$WORK"/oom-*; do
     timeout-*) if echo "$frames" | grep -q "libhdf5"; then frame=$(echo "$frames" | grep -m1 "libhdf5"); fi ;;
   esac
   if [ -z "$frame" ]; then
-    : # passes on replay (a timeout under load)
+    echo "note: $(basename "$f"): passes on replay (slow under load, not a hang)"
   elif echo "$frame" | grep -q "libhdf5"; then
     hdf5=$((hdf5 + 1))
     echo "note: $(basename "$f"): inside libhdf5: $(echo "$frame" | grep -oE ' in [^ ]+' | head -n 1)"

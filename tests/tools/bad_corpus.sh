@@ -45,6 +45,17 @@ for f in "$BAD"/fuzz_assembly_*; do
   [ -z "$(ls -A "$WORK/out")" ] || fail "$(basename "$f"): left $(ls -A "$WORK/out")"
 done
 
+for f in "$BAD"/fuzz_packing_*; do
+  case "$f" in *.expect) continue ;; esac
+  ran=$((ran + 1))
+  rm -rf "$WORK/out" && mkdir -p "$WORK/out"
+  timeout 60 "$BIN/bond" "$SRC/data/scenes/tiny.json" "$f" -o "$WORK/out/assembly.h5" >"$WORK/stdout" 2>"$WORK/stderr"
+  rc=$?
+  [ "$rc" = 2 ] || fail "$(basename "$f"): bond exit $rc, expected 2: $(head -c 300 "$WORK/stderr")"
+  grep -qF -- "$(cat "$f.expect")" "$WORK/stderr" || fail "$(basename "$f"): stderr lacks '$(cat "$f.expect")': $(head -c 300 "$WORK/stderr")"
+  [ -z "$(ls -A "$WORK/out")" ] || fail "$(basename "$f"): left $(ls -A "$WORK/out")"
+done
+
 [ "$ran" -ge 60 ] || fail "only $ran cases in the corpus"
 echo "bad_corpus: $ran cases, $fails failures"
 [ "$fails" = 0 ]

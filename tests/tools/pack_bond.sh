@@ -59,12 +59,12 @@ expect 2 "$T/missing.h5: no such file" "$BIN/bond" "$TINY" "$T/missing.h5" -o "$
 
 # --- successful runs ------------------------------------------------------------------------------
 "$BIN/pack" "$TINY" --seed 5 -o "$T/p5.h5" >"$T/pack.out" 2>"$T/pack.err" || fail "pack tiny: exit $? ($(cat "$T/pack.err"))"
-grep -Eq '^pack: [0-9,]+ spheres, solid fraction 0\.[0-9]{3}, mean coordination [0-9]+\.[0-9], max overlap [0-9.e+-]+ r_min, [0-9]+\.[0-9] s$' "$T/pack.out" ||
+grep -Eq '^pack: [0-9,]+ spheres, solid fraction 0\.[0-9]{3}, mean coordination [0-9]+\.[0-9], max overlap [0-9.e+-]+ r_min, [0-9.e+-]+ s$' "$T/pack.out" ||
   fail "pack summary: $(cat "$T/pack.out")"
 "$BIN/pack" "$TINY" --seed 5 -o "$T/p5b.h5" >/dev/null 2>&1 || fail "pack tiny again"
 "$BIN/pack" "$TINY" --seed 6 -o "$T/p6.h5" >/dev/null 2>&1 || fail "pack tiny seed 6"
 "$BIN/bond" "$TINY" "$T/p5.h5" -o "$T/a5.h5" >"$T/bond.out" 2>"$T/bond.err" || fail "bond tiny: exit $? ($(cat "$T/bond.err"))"
-grep -Eq '^bond: [0-9,]+ bonds, [0-9]+\.[0-9]{2} bonds per particle, mean coordination [0-9]+\.[0-9]{2}, [0-9,]+ isolated particles, [0-9]+\.[0-9] s$' "$T/bond.out" ||
+grep -Eq '^bond: [0-9,]+ bonds, [0-9]+\.[0-9]{2} bonds per particle, mean coordination [0-9]+\.[0-9]{2}, [0-9,]+ isolated particles, [0-9.e+-]+ s$' "$T/bond.out" ||
   fail "bond summary: $(cat "$T/bond.out")"
 
 # A hand-written packing without /particles/mass: three spheres in a row, 2 bonds, mass from density.

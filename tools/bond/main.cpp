@@ -1,7 +1,5 @@
 // bond SCENE packing.h5 -o assembly.h5: bonds every pair with |xA − xB| ≤ η (rA + rB)
 // (docs/tools/bond.md). A thin main over run_bond().
-#include <chrono>
-
 #include "bond/bond.hpp"
 #include "cli/tool.hpp"
 #include "core/errors.hpp"
@@ -14,11 +12,9 @@ int main(int argc, char** argv) {
   std::string packing;
   tool.add_input("packing", packing, "packing.h5 from pack (/particles/{position,radius})");
   tool.add_output_option("assembly.h5 to write (/particles/*, /bonds/{particles,radius,length})");
-  return tool.run(argc, argv, [&] {
-    const auto start = std::chrono::steady_clock::now();
+  return tool.run_summarised(argc, argv, [&] {
     const BondStats st = run_bond(tool.load_scene(), {packing, tool.output(), tool.command_line()});
-    cli::summary("bond", thousands(st.bonds) + " bonds, " + fixed(st.per_particle, 2) + " bonds per particle, mean coordination " +
-                             fixed(st.mean_coordination, 2) + ", " + thousands(st.isolated) + " isolated particles, " +
-                             fixed(cli::seconds_since(start), 1) + " s");
+    return thousands(st.bonds) + " bonds, " + fixed(st.per_particle, 2) + " bonds per particle, mean coordination " +
+           fixed(st.mean_coordination, 2) + ", " + thousands(st.isolated) + " isolated particles";
   });
 }

@@ -1,5 +1,3 @@
-#include <chrono>
-
 #include "analysis/runs.hpp"
 #include "cli/tool.hpp"
 #include "core/format.hpp"
@@ -21,8 +19,7 @@ int main(int argc, char** argv) {
                   "sphere surfaces, moments below 10 particles (default: analysis.ellipsoid_method, else moments)")
       ->check(CLI::IsMember({"moments", "surface"}));
   tool.add_override_option(rq.overrides, "Override an analysis.* or master_curve.* key of the impact file's scene");
-  return tool.run(argc, argv, [&] {
-    const auto start = std::chrono::steady_clock::now();
+  return tool.run_summarised(argc, argv, [&] {
     rq.command_line = tool.command_line();
     rq.output = tool.output();
     const auto r = run_fit_ellipsoid(rq);
@@ -32,7 +29,6 @@ int main(int argc, char** argv) {
               thousands(static_cast<std::int64_t>(r.too_few)) + " below 10 particles, " +
               thousands(static_cast<std::int64_t>(r.not_ellipsoid)) + " non-ellipsoid quadrics, " +
               thousands(static_cast<std::int64_t>(r.implausible)) + " implausible fits)";
-    cli::summary(tool.name(), text + ", alpha " + sig(r.alpha) + ", l0 " + sig(r.l0) + " m (" + r.l0_method + "), " +
-                                  sig(cli::seconds_since(start)) + " s");
+    return text + ", alpha " + sig(r.alpha) + ", l0 " + sig(r.l0) + " m (" + r.l0_method + ")";
   });
 }

@@ -1,6 +1,5 @@
 // fit-master-curve: the Vogel–Peukert breakage master curve (Eq. 26) of the equivalent velocity
 // (Eq. 25) from many psd.json files (docs/tools/fit-master-curve.md, docs/physics.md).
-#include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <optional>
@@ -38,18 +37,17 @@ int main(int argc, char** argv) {
 
   tool.also_writes([&] { return rq.plots; });
 
-  return tool.run(argc, argv, [&] {
-    const auto start = std::chrono::steady_clock::now();
+  return tool.run_summarised(argc, argv, [&] {
     rq.output = tool.output();
     rq.command_line = tool.command_line();
     const fit::MasterCurveReport r = fit::run_fit_master_curve(rq);
     const fit::MasterCurveFit& result = r.fit;
     for (const auto& w : result.warnings) std::cerr << tool.name() << ": warning: " << w << "\n";
     char line[256];
-    std::snprintf(line, sizeof line, "%zu cases, f_Mat %.4g ± %.2g kg/(J m), W_min %.4g ± %.2g J/kg (v_th %.3g m/s), |psi| %.3g%s, R² %.3f, %.2f s",
+    std::snprintf(line, sizeof line, "%zu cases, f_Mat %.4g ± %.2g kg/(J m), W_min %.4g ± %.2g J/kg (v_th %.3g m/s), |psi| %.3g%s, R² %.3f",
                   r.cases, result.model.f_mat, result.normal.standard_error("f_mat"), result.model.w_min,
                   result.normal.standard_error("w_min"), result.threshold_velocity, result.psi,
-                  result.psi_fixed ? " (fixed)" : "", result.r_squared_master, cli::seconds_since(start));
-    cli::summary(tool.name(), line);
+                  result.psi_fixed ? " (fixed)" : "", result.r_squared_master);
+    return std::string(line);
   });
 }

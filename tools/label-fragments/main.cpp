@@ -1,5 +1,3 @@
-#include <chrono>
-
 #include "analysis/runs.hpp"
 #include "cli/tool.hpp"
 #include "core/format.hpp"
@@ -13,15 +11,11 @@ int main(int argc, char** argv) {
   std::string impact;
   tool.add_input("impact", impact, "impact.h5 from simulate");
   tool.add_output_option("fragments.h5 to write");
-  return tool.run(argc, argv, [&] {
-    const auto start = std::chrono::steady_clock::now();
+  return tool.run_summarised(argc, argv, [&] {
     const auto r = run_label_fragments(impact, tool.output(), tool.command_line());
-    cli::summary(tool.name(), thousands(static_cast<std::int64_t>(r.fragments)) + " fragments of " +
-                                  thousands(static_cast<std::int64_t>(r.particles)) + " particles (" +
-                                  thousands(static_cast<std::int64_t>(r.intact_bonds)) + " of " +
-                                  thousands(static_cast<std::int64_t>(r.bonds)) + " bonds intact), largest mass fraction " +
-                                  sig(r.largest_mass_fraction) + ", " +
-                                  thousands(static_cast<std::int64_t>(r.singletons)) + " singletons, " +
-                                  sig(cli::seconds_since(start)) + " s; ParaView: " + r.pvd);
+    const auto count = [](std::size_t n) { return thousands(static_cast<std::int64_t>(n)); };
+    return count(r.fragments) + " fragments of " + count(r.particles) + " particles (" + count(r.intact_bonds) + " of " +
+           count(r.bonds) + " bonds intact), largest mass fraction " + sig(r.largest_mass_fraction) + ", " +
+           count(r.singletons) + " singletons, ParaView " + r.pvd;
   });
 }

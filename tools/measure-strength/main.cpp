@@ -1,7 +1,5 @@
 // measure-strength test.h5 -o strength.json: UCS or BTS, peak force, strain at peak and secant
 // modulus of a platen test (docs/tools/measure-strength.md).
-#include <chrono>
-
 #include "analysis/runs.hpp"
 #include "analysis/strength.hpp"
 #include "cli/tool.hpp"
@@ -15,17 +13,14 @@ int main(int argc, char** argv) {
   std::string input;
   tool.add_input("test", input, "test.h5 from simulate with a loading scene (/loading/*)");
   tool.add_output_option("strength.json to write");
-  return tool.run(argc, argv, [&] {
-    const auto start = std::chrono::steady_clock::now();
+  return tool.run_summarised(argc, argv, [&] {
     const auto j = run_measure_strength(input, tool.output(), tool.command_line());
-    cli::summary(tool.name(), j["strength_name"].get<std::string>() + " " + sig(j["strength"].get<double>() / 1e6) +
-                                  " MPa (peak force " + sig(j["peak_force"].get<double>()) + " N at strain " +
-                                  sig(j["strain_at_peak"].get<double>()) + ", top/bottom imbalance " +
-                                  sig(j["force_imbalance_at_peak"].get<double>()) + ")" +
-                                  (j["peak_reached"] == false ? ", stopped by " + j["stop_reason"].get<std::string>() +
-                                                                    " before the force dropped: a lower bound"
-                                                              : std::string()) +
-                                  ", " +
-                                  sig(cli::seconds_since(start)) + " s");
+    const auto value = [&](const char* key) { return sig(j[key].get<double>()); };
+    return j["strength_name"].get<std::string>() + " " + sig(j["strength"].get<double>() / 1e6) + " MPa (peak force " +
+           value("peak_force") + " N at strain " + value("strain_at_peak") + ", top/bottom imbalance " +
+           value("force_imbalance_at_peak") + ")" +
+           (j["peak_reached"] == false
+                ? ", stopped by " + j["stop_reason"].get<std::string>() + " before the force dropped: a lower bound"
+                : std::string());
   });
 }

@@ -1,5 +1,3 @@
-#include <chrono>
-
 #include "analysis/runs.hpp"
 #include "cli/tool.hpp"
 #include "core/format.hpp"
@@ -17,16 +15,13 @@ int main(int argc, char** argv) {
   tool.app().add_option("--debris-cut", rq.debris_cut,
                         "D2/l0 below which a fragment is debris, > 0 (default: analysis.debris_cut, else 0.1)");
   tool.add_override_option(rq.overrides, "Override an analysis.* or master_curve.* key of the impact file's scene");
-  return tool.run(argc, argv, [&] {
-    const auto start = std::chrono::steady_clock::now();
+  return tool.run_summarised(argc, argv, [&] {
     rq.command_line = tool.command_line();
     rq.output = tool.output();
     const auto j = run_size_distribution(rq);
     const auto text = [](const nlohmann::json& v) { return v.is_number() ? sig(v.get<double>()) : std::string("n/a"); };
-    cli::summary(tool.name(), "breakage ratio " + text(j["breakage_ratio"]) + " (debris cut " + text(j["debris_cut"]) +
-                                  "), damage ratio " + text(j["damage_ratio"]) + ", " +
-                                  thousands(j["fragments"]["count"].get<std::int64_t>()) +
-                                  " fragments, largest mass fraction " + text(j["fragments"]["largest_mass_fraction"]) +
-                                  ", " + sig(cli::seconds_since(start)) + " s");
+    return "breakage ratio " + text(j["breakage_ratio"]) + " (debris cut " + text(j["debris_cut"]) + "), damage ratio " +
+           text(j["damage_ratio"]) + ", " + thousands(j["fragments"]["count"].get<std::int64_t>()) +
+           " fragments, largest mass fraction " + text(j["fragments"]["largest_mass_fraction"]);
   });
 }

@@ -7,15 +7,9 @@
 # resumes. Usage: bash tests/e2e/pipeline.sh BIN_DIR SOURCE_DIR
 set -u
 export LC_ALL=C
-BIN=$(cd "$1" && pwd)
-SRC=$(cd "$2" && pwd)
-PY=/usr/bin/python3
-WORK=$(mktemp -d)
-trap 'rm -rf "$WORK"' EXIT
+source "$(dirname "$0")/../tools/lib.sh"
 R=$WORK/results
 cp "$SRC/data/scenes/e2e.json" "$WORK/e2e.json"
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 
 dag() {
   make --no-print-directory -C "$SRC" -f Makefile.workflow SCENE=e2e SCENE_FILE="$WORK/e2e.json" BIN="$BIN" \
@@ -121,5 +115,5 @@ psd_values >"$WORK/values2"
 diff "$WORK/values1" "$WORK/values2" >/dev/null || fail "the rerun changed results: $(diff "$WORK/values1" "$WORK/values2")"
 $PY "$SRC/tests/e2e/check_artefacts.py" "$WORK/e2e.json" "$R" $CASES >/dev/null || fail "artefacts inconsistent after rerun"
 
-echo "e2e: $fails failures, $(($(date +%s) - start)) s"
-[ "$fails" = 0 ]
+echo "e2e: $failures failures, $(($(date +%s) - start)) s"
+[ "$failures" = 0 ]

@@ -17,14 +17,8 @@
 # Usage: bash tests/e2e/seeds.sh BIN_DIR SOURCE_DIR
 set -u
 export LC_ALL=C
-BIN=$(cd "$1" && pwd)
-SRC=$(cd "$2" && pwd)
-PY=/usr/bin/python3
-WORK=$(mktemp -d)
-trap 'rm -rf "$WORK"' EXIT
+source "$(dirname "$0")/../tools/lib.sh"
 R=$WORK/results
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 $PY - "$SRC/data/scenes/e2e.json" "$WORK/e2e.json" "$WORK/small.json" <<'EOF'
 import json, sys
 s = json.load(open(sys.argv[1]))
@@ -173,5 +167,5 @@ grep -q "timed.py: error: $R/v6_a45/psd.json not made: false exited with 1" "$WO
   fail "no clear message for a failing LAUNCH: $(grep error "$WORK/launch.log" | head -2)"
 [ ! -e "$R/v6_a45/psd.json" ] || fail "a failing LAUNCH left psd.json"
 
-echo "seeds: $fails failures, $(($(date +%s) - start)) s"
-[ "$fails" = 0 ]
+echo "seeds: $failures failures, $(($(date +%s) - start)) s"
+[ "$failures" = 0 ]

@@ -1,43 +1,45 @@
-# Shared by the fault tests (kill.sh, slow_kill.sh, full_disk.sh): sourced, not a test itself.
-# make_chain DIR SCENE V A: the DAG's files for one case, laid out as Makefile.workflow lays them
-# out (DIR/packing.h5, DIR/assembly.h5, DIR/vV_aA/{impact,fragments,sizes}.h5 and psd.json).
-PY=/usr/bin/python3
+# Shared by the fault tests (kill.sh, slow_kill.sh, full_disk.sh, outputs.sh): sourced, not a test
+# itself. Sources lib.sh (BIN, SRC, PY, WORK, fail; the scripts run as `bash SCRIPT BIN_DIR SOURCE_DIR`).
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
-make_chain() {
-  local dir=$1 scene=$2 v=$3 a=$4 c="$1/v$3_a$4"
-  mkdir -p "$c"
-  "$BIN/pack" "$scene" -o "$dir/packing.h5" >/dev/null 2>&1 &&
-    "$BIN/bond" "$scene" "$dir/packing.h5" -o "$dir/assembly.h5" >/dev/null &&
-    "$BIN/simulate" "$scene" "$dir/assembly.h5" --velocity "$v" --angle "$a" --threads 1 -o "$c/impact.h5" >/dev/null 2>&1 &&
-    "$BIN/label-fragments" "$c/impact.h5" -o "$c/fragments.h5" >/dev/null &&
-    "$BIN/fit-ellipsoid" "$c/impact.h5" "$c/fragments.h5" -o "$c/sizes.h5" >/dev/null &&
-    "$BIN/size-distribution" "$c/impact.h5" "$c/fragments.h5" "$c/sizes.h5" -o "$c/psd.json" >/dev/null
-}
+# The DAG's steps in the order they run.
+STEPS="pack bond simulate label-fragments fit-ellipsoid size-distribution"
 
-# step_command DIR SCENE V A STEP: the command line of one DAG step (as pipelines/pipeline.mk runs it).
-step_command() {
+# step DIR SCENE V A STEP: sets STEP_ARGS (an array), the arguments of one DAG step before its
+# `-o`, and STEP_OUTPUT, the file it writes (as pipelines/pipeline.mk runs it and Makefile.workflow
+# lays the files out: DIR/packing.h5, DIR/assembly.h5, DIR/vV_aA/{impact,fragments,sizes}.h5 and
+# DIR/vV_aA/psd.json).
+step() {
   local dir=$1 scene=$2 c="$1/v$3_a$4"
   case $5 in
-    pack) echo "$BIN/pack $scene -o $dir/packing.h5" ;;
-    bond) echo "$BIN/bond $scene $dir/packing.h5 -o $dir/assembly.h5" ;;
-    simulate) echo "$BIN/simulate $scene $dir/assembly.h5 --velocity $3 --angle $4 --threads 1 -o $c/impact.h5" ;;
-    label-fragments) echo "$BIN/label-fragments $c/impact.h5 -o $c/fragments.h5" ;;
-    fit-ellipsoid) echo "$BIN/fit-ellipsoid $c/impact.h5 $c/fragments.h5 -o $c/sizes.h5" ;;
-    size-distribution) echo "$BIN/size-distribution $c/impact.h5 $c/fragments.h5 $c/sizes.h5 -o $c/psd.json" ;;
+    pack) STEP_OUTPUT=$dir/packing.h5 STEP_ARGS=("$scene") ;;
+    bond) STEP_OUTPUT=$dir/assembly.h5 STEP_ARGS=("$scene" "$dir/packing.h5") ;;
+    simulate) STEP_OUTPUT=$c/impact.h5 STEP_ARGS=("$scene" "$dir/assembly.h5" --velocity "$3" --angle "$4" --threads 1) ;;
+    label-fragments) STEP_OUTPUT=$c/fragments.h5 STEP_ARGS=("$c/impact.h5") ;;
+    fit-ellipsoid) STEP_OUTPUT=$c/sizes.h5 STEP_ARGS=("$c/impact.h5" "$c/fragments.h5") ;;
+    size-distribution) STEP_OUTPUT=$c/psd.json STEP_ARGS=("$c/impact.h5" "$c/fragments.h5" "$c/sizes.h5") ;;
+    *) echo "faults.bash: no step $5" >&2; return 1 ;;
   esac
 }
 
-# step_output DIR V A STEP: the file the step writes.
-step_output() {
-  local c="$1/v$2_a$3"
-  case $4 in
-    pack) echo "$1/packing.h5" ;;
-    bond) echo "$1/assembly.h5" ;;
-    simulate) echo "$c/impact.h5" ;;
-    label-fragments) echo "$c/fragments.h5" ;;
-    fit-ellipsoid) echo "$c/sizes.h5" ;;
-    size-distribution) echo "$c/psd.json" ;;
-  esac
+# make_chain DIR SCENE V A: runs every step for one case, making the DAG's files under DIR; on a
+# failure prints the step's stderr and returns 1.
+make_chain() {
+  local s
+  mkdir -p "$1/v$3_a$4"
+  for s in $STEPS; do
+    step "$@" "$s"
+    "$BIN/$s" "${STEP_ARGS[@]}" -o "$STEP_OUTPUT" >/dev/null 2>"$WORK/chain.log" ||
+      { echo "make_chain: $s failed:"; tail -n 20 "$WORK/chain.log"; return 1; }
+  done
+}
+
+# every_input: the inputs of every tool: the e2e scene's chain for 12 m/s, 45 deg (SCENE the scene,
+# DIR=$WORK/in, C=$DIR/v12_a45 the case) and psd.json files for fit-master-curve ($WORK/psd/).
+every_input() {
+  SCENE=$SRC/data/scenes/e2e.json DIR=$WORK/in C=$WORK/in/v12_a45
+  make_chain "$DIR" "$SCENE" 12 45 || fail "making the e2e chain"
+  $PY "$SRC/tests/data/fit/make_psd.py" "$WORK/psd" >/dev/null || fail "making psd files"
 }
 
 # now_s: seconds since the epoch with nanoseconds.
@@ -77,12 +79,11 @@ trials=0 passed=0
 kill_trials() {
   local dir=$1 name=$2 v=$3 a=$4 step=$5 uniform=$6 end=$7
   local scene="$SRC/data/scenes/$name.json"
-  local cmd out
-  cmd=$(step_command "$dir" "data/scenes/$name.json" "$v" "$a" "$step")
-  out=$(step_output "$dir" "$v" "$a" "$step")
+  step "$dir" "data/scenes/$name.json" "$v" "$a" "$step"
+  local cmd=("$BIN/$step" "${STEP_ARGS[@]}" -o "$STEP_OUTPUT") out=$STEP_OUTPUT
   local timing total last
   rm -f "$out"
-  timing=$(cd "$SRC" && time_run $cmd)
+  timing=$(cd "$SRC" && time_run "${cmd[@]}")
   read -r total last <<<"$timing"
   [ -s "$out" ] || { fail "$step: the timing run wrote no $out"; return; }
   local delays
@@ -97,7 +98,7 @@ print(' '.join(f'{random.uniform(0, total):.4f}' for _ in range(u)), ' '.join(f'
   for d in $delays; do
     trials=$((trials + 1))
     rm -f "$out" "$out".tmp.*
-    (cd "$SRC" && exec $cmd >/dev/null 2>&1) &
+    (cd "$SRC" && exec "${cmd[@]}" >/dev/null 2>&1) &
     pid=$!
     sleep "$d"
     kill -9 "$pid" 2>/dev/null
@@ -126,4 +127,15 @@ print(' '.join(f'{random.uniform(0, total):.4f}' for _ in range(u)), ' '.join(f'
   [ "$(make_says "$dir" "$name" "$out")" = done ] || fail "$step: make still takes $out as not made"
   printf 'kill: %s runs %.3f s (last progress line at %.3f s): %d kills, %d before the rename, %d after\n' \
     "$step" "$total" "$last" $((n_absent + n_complete)) "$n_absent" "$n_complete"
+}
+
+# kill_every_step TEST SCENE_NAME V A UNIFORM END: makes the chain of data/scenes/SCENE_NAME.json
+# for one case and runs kill_trials on each step; prints "TEST: P of N trials passed".
+kill_every_step() {
+  local dir=$WORK/results s
+  make_chain "$dir" "$SRC/data/scenes/$2.json" "$3" "$4" || fail "making the $2 chain"
+  for s in $STEPS; do
+    kill_trials "$dir" "$2" "$3" "$4" "$s" "$5" "$6"
+  done
+  echo "$1: $passed of $trials trials passed"
 }

@@ -4,29 +4,13 @@
 # every output complete and valid, or exits 1 with "No space left on device" (or "File too
 # large") naming the file, leaving no output under its final name and no temporary file.
 set -u
-BIN=$(cd "$1" && pwd)
-SRC=$(cd "$2" && pwd)
-WORK=$(mktemp -d)
+source "$(dirname "$0")/faults.bash"
+runs=0 refused=0
+every_input
 FULL=$WORK/full
 mkdir -p "$FULL"
-mounted=0
-cleanup() {
-  [ "$mounted" = 1 ] && umount "$FULL" 2>/dev/null
-  rm -rf "$WORK"
-}
-trap cleanup EXIT
-fails=0 runs=0 refused=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
-. "$SRC/tests/tools/faults.bash"
 
-DIR=$WORK/in
-make_chain "$DIR" "$SRC/data/scenes/e2e.json" 12 45 || fail "making the e2e chain"
-C=$DIR/v12_a45
-$PY "$SRC/tests/data/fit/make_psd.py" "$WORK/psd" >/dev/null || fail "making psd files"
-SCENE=$SRC/data/scenes/e2e.json
-
-if mount -t tmpfs -o size=512k tmpfs "$FULL" 2>/dev/null; then
-  mounted=1
+if mount_tmpfs "$FULL" size=512k; then
   mode=tmpfs
 else
   mode=ulimit
@@ -96,5 +80,5 @@ writer size-distribution "psd.json" -- "$BIN/size-distribution" "$C/impact.h5" "
 writer fit-master-curve "master-curve.json mc.png mc.svg" -- "$BIN/fit-master-curve" "$WORK"/psd/psd_*.json \
   -o "$FULL/master-curve.json" --plot "$FULL/mc.png" --plot "$FULL/mc.svg"
 
-echo "full_disk ($mode): $runs runs, $refused refused for want of space, $fails failures"
-[ "$fails" = 0 ]
+echo "full_disk ($mode): $runs runs, $refused refused for want of space, $failures failures"
+[ "$failures" = 0 ]

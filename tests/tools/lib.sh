@@ -1,8 +1,16 @@
-# Shared by every tests/tools/*.sh (sourced, not run): a work folder, failure counting, and the one
-# strict expectation for a tool run that must fail (docs/architecture.md, "Conventions").
+# Shared by the tests/tools/*.sh and tests/e2e/*.sh that source it (not run): the tool and source
+# folders, a work folder, failure counting, and the one strict expectation for a tool run that must
+# fail (docs/architecture.md, "Conventions").
 #
-#   source "$(dirname "$0")/lib.sh"     # sets WORK (removed on exit), fail, expect, finish
+#   source "$(dirname "$0")/lib.sh"     # in a script run as `bash SCRIPT BIN_DIR SOURCE_DIR`
 #
+# BIN, SRC: BIN_DIR and SOURCE_DIR as absolute paths (a script may cd); PY: the system python3.
+# WORK: a temporary folder, removed on exit. failures: how many checks failed so far.
+# fail MESSAGE...
+#   Prints "FAIL: MESSAGE" and counts the failure.
+# mount_tmpfs DIR OPTIONS
+#   Mounts a tmpfs on DIR (`mount -o OPTIONS`), unmounted on exit before WORK is removed; status 1,
+#   and nothing mounted, without the permission to mount.
 # expect CODE MESSAGE PROGRAM ARGS...
 #   Runs PROGRAM ARGS... (prefixed by $RUN_WITH when that is set, e.g. RUN_WITH="env PATH=/x")
 #   and checks all of:
@@ -17,8 +25,17 @@
 # finish NAME
 #   Prints the result and exits 0 when nothing failed, else 1.
 
+BIN=$(cd "$1" && pwd)
+SRC=$(cd "$2" && pwd)
+PY=/usr/bin/python3
 WORK=$(mktemp -d)
-trap 'rm -rf "$WORK"' EXIT
+MOUNTED=()
+cleanup() {
+  local m
+  for m in ${MOUNTED[@]+"${MOUNTED[@]}"}; do umount "$m" 2>/dev/null; done
+  rm -rf "$WORK"
+}
+trap cleanup EXIT
 mkdir -p "$WORK/.expect"
 EXPECT_STDOUT=$WORK/.expect/stdout
 EXPECT_STDERR=$WORK/.expect/stderr
@@ -27,6 +44,11 @@ failures=0
 fail() {
   echo "FAIL: $*"
   failures=$((failures + 1))
+}
+
+mount_tmpfs() {
+  mount -t tmpfs -o "$2" tmpfs "$1" 2>/dev/null || return 1
+  MOUNTED+=("$1")
 }
 
 expect() {

@@ -5,29 +5,15 @@
 # with exit 2 and a message naming the path, and leave nothing behind. simulate is asked for a
 # run of 1 s simulated time (hours of work): it must fail within the timeout all the same.
 set -u
-BIN=$(cd "$1" && pwd)
-SRC=$(cd "$2" && pwd)
-WORK=$(mktemp -d)
+source "$(dirname "$0")/faults.bash"
+cases=0
+every_input
 RO=$WORK/readonly
 mkdir -p "$RO"
-mounted=0
-cleanup() {
-  [ "$mounted" = 1 ] && umount "$RO" 2>/dev/null
-  rm -rf "$WORK"
-}
-trap cleanup EXIT
-fails=0 cases=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
-. "$SRC/tests/tools/faults.bash"
-
-DIR=$WORK/in
-make_chain "$DIR" "$SRC/data/scenes/e2e.json" 12 45 || fail "making the e2e chain"
-C=$DIR/v12_a45
-$PY "$SRC/tests/data/fit/make_psd.py" "$WORK/psd" >/dev/null || fail "making psd files"
-SCENE=$SRC/data/scenes/e2e.json
 touch "$WORK/afile"
 mkdir -p "$WORK/adir" "$WORK/ok"
-if mount -t tmpfs -o ro,size=64k tmpfs "$RO" 2>/dev/null; then mounted=1; fi
+mounted=0
+if mount_tmpfs "$RO" ro,size=64k; then mounted=1; fi
 
 # expect_refused PATH MESSAGE TOOL ARGS...: exit 2 within 20 s, MESSAGE and PATH on stderr, no output.
 expect_refused() {
@@ -45,16 +31,13 @@ expect_refused() {
   [ -z "$left" ] || fail "$tool -> $path: left $left"
 }
 
-# args_of TOOL OUT: a valid command line of TOOL writing OUT.
+# args_of TOOL OUT: a valid command line of TOOL writing OUT (simulate's asks for 1 s of
+# simulated time).
 args_of() {
   case $1 in
-    pack) echo "$SCENE -o $2" ;;
-    bond) echo "$SCENE $DIR/packing.h5 -o $2" ;;
-    simulate) echo "$SCENE $DIR/assembly.h5 --velocity 12 --angle 45 --end-time 1 --threads 1 -o $2" ;;
-    label-fragments) echo "$C/impact.h5 -o $2" ;;
-    fit-ellipsoid) echo "$C/impact.h5 $C/fragments.h5 -o $2" ;;
-    size-distribution) echo "$C/impact.h5 $C/fragments.h5 $C/sizes.h5 -o $2" ;;
     fit-master-curve) echo "$(echo "$WORK"/psd/psd_*.json) -o $2" ;;
+    simulate) step "$DIR" "$SCENE" 12 45 simulate && echo "${STEP_ARGS[*]} --end-time 1 -o $2" ;;
+    *) step "$DIR" "$SCENE" 12 45 "$1" && echo "${STEP_ARGS[*]} -o $2" ;;
   esac
 }
 
@@ -77,5 +60,5 @@ rm -f "$WORK/ok/impact_snapshots"
 # shellcheck disable=SC2046
 expect_refused "$WORK/missing/fig.png" "output folder $WORK/missing does not exist" fit-master-curve \
   $(args_of fit-master-curve "$WORK/ok/mc.json") --plot "$WORK/missing/fig.png"
-echo "outputs: $cases cases (read-only mount: $([ "$mounted" = 1 ] && echo yes || echo no)), $fails failures"
-[ "$fails" = 0 ]
+echo "outputs: $cases cases (read-only mount: $([ "$mounted" = 1 ] && echo yes || echo no)), $failures failures"
+[ "$failures" = 0 ]

@@ -4,13 +4,7 @@
 # psd.json all record seed 11; and the packing really is seed 11's (it differs from seed 7's and
 # equals a second seed-11 packing bitwise in its datasets).
 set -u
-BIN=$(cd "$1" && pwd)
-SRC=$(cd "$2" && pwd)
-WORK=$(mktemp -d)
-trap 'rm -rf "$WORK"' EXIT
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
-PY=/usr/bin/python3
+source "$(dirname "$0")/lib.sh"
 SCENE=$SRC/data/scenes/tiny.json
 grep -q '"seed": 7' "$SCENE" || fail "tiny.json no longer has seed 7; adjust this test"
 
@@ -45,4 +39,4 @@ if a.shape == c.shape and np.array_equal(a, c):
     print("FAIL: the seed-11 packing equals the seed-7 one"); ok = False
 sys.exit(0 if ok else 1)
 PYEOF
-[ "$fails" = 0 ]
+[ "$failures" = 0 ]

@@ -3,18 +3,8 @@
 # write), on the demo body (1,581 spheres): see tests/tools/kill.sh for what each trial asserts.
 # Label slow (about 3 minutes).
 set -u
-BIN=$(cd "$1" && pwd)
-SRC=$(cd "$2" && pwd)
-WORK=$(mktemp -d)
-trap 'rm -rf "$WORK"' EXIT
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
-. "$SRC/tests/tools/faults.bash"
+source "$(dirname "$0")/faults.bash"
 
-DIR=$WORK/results
-make_chain "$DIR" "$SRC/data/scenes/demo.json" 30 60 || fail "making the demo chain"
-for step in pack bond simulate label-fragments fit-ellipsoid size-distribution; do
-  kill_trials "$DIR" demo 30 60 "$step" 14 6
-done
-echo "slow_kill: $passed of $trials trials passed"
-[ "$fails" = 0 ] && [ "$trials" -ge 120 ]
+kill_every_step slow_kill demo 30 60 14 6
+[ "$trials" -ge 120 ] || fail "$trials trials, fewer than 120"
+[ "$failures" = 0 ]

@@ -6,13 +6,7 @@
 # series, which grow by design, are ~100 bytes per sample and ~6,000 samples here, < 1 MiB).
 # Prints both figures. Label slow (about a minute at 20,000 steps/s).
 set -u
-BIN=$(cd "$1" && pwd)
-SRC=$(cd "$2" && pwd)
-WORK=$(mktemp -d)
-trap 'rm -rf "$WORK"' EXIT
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
-PY=/usr/bin/python3
+source "$(dirname "$0")/lib.sh"
 SCENE=$SRC/data/scenes/tiny.json
 STEPS=${LONG_RUN_STEPS:-1000000}
 
@@ -56,4 +50,4 @@ else:
         print(f"FAIL: resident set grew by {growth / 1024:.1f} MiB"); ok = False
 sys.exit(0 if ok else 1)
 PYEOF
-[ "$fails" = 0 ]
+[ "$failures" = 0 ]

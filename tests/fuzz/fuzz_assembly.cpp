@@ -10,16 +10,9 @@ const dembreak::Scene& scene() {
 }
 }  // namespace
 
-extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  dembreak::fuzz::no_hdf5_locking();
-  (void)scene();
-  return 0;
-}
+extern "C" int LLVMFuzzerInitialize(int*, char***) { return dembreak::fuzz::initialize_hdf5(scene); }
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  using namespace dembreak;
-  static const std::string path = fuzz::temp_file("assembly", ".h5");
-  fuzz::write_bytes(path, {reinterpret_cast<const char*>(data), size});
-  fuzz::expect_input_error_only([&] { (void)read_assembly(path, scene()); });
-  return 0;
+  return dembreak::fuzz::read_one_file(dembreak::fuzz::as_bytes(data, size), "assembly", ".h5",
+                                       [](const std::string& path) { (void)dembreak::read_assembly(path, scene()); });
 }

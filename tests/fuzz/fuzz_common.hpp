@@ -58,4 +58,28 @@ void expect_input_error_only(F&& body, bool run_error_ok = false) {
 /// HDF5 takes a lock on every open file; the fuzzers open thousands a second.
 inline void no_hdf5_locking() { setenv("HDF5_USE_FILE_LOCKING", "FALSE", 1); }
 
+/// The input of LLVMFuzzerTestOneInput as bytes.
+inline std::string_view as_bytes(const std::uint8_t* data, std::size_t size) {
+  return {reinterpret_cast<const char*>(data), size};
+}
+
+/// The body of LLVMFuzzerInitialize for a harness of HDF5 readers: no file locking, and each of
+/// `load` (the harness's fixed, valid companion files) loaded once before the first input.
+template <class... Load>
+int initialize_hdf5(Load&&... load) {
+  no_hdf5_locking();
+  ((void)load(), ...);
+  return 0;
+}
+
+/// The body of LLVMFuzzerTestOneInput for a reader of one file: writes the input to this
+/// harness's temporary file <tag><ext> and runs `read(path)` under expect_input_error_only.
+template <class Read>
+int read_one_file(std::string_view bytes, const char* tag, const char* ext, Read&& read) {
+  static const std::string path = temp_file(tag, ext);
+  write_bytes(path, bytes);
+  expect_input_error_only([&] { read(path); });
+  return 0;
+}
+
 }  // namespace dembreak::fuzz

@@ -5,27 +5,16 @@
 
 namespace {
 const dembreak::ImpactState& impact() {
-  static const dembreak::ImpactState s = [] {
-    const dembreak::H5Reader in(DEMBREAK_SOURCE_DIR "/tests/fuzz/fragments.impact.h5");
-    return dembreak::read_impact_state(in);
-  }();
+  static const dembreak::ImpactState s =
+      dembreak::read_impact_state(dembreak::H5Reader(DEMBREAK_SOURCE_DIR "/tests/fuzz/fragments.impact.h5"));
   return s;
 }
 }  // namespace
 
-extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  dembreak::fuzz::no_hdf5_locking();
-  (void)impact();
-  return 0;
-}
+extern "C" int LLVMFuzzerInitialize(int*, char***) { return dembreak::fuzz::initialize_hdf5(impact); }
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace dembreak;
-  static const std::string path = fuzz::temp_file("fragments", ".h5");
-  fuzz::write_bytes(path, {reinterpret_cast<const char*>(data), size});
-  fuzz::expect_input_error_only([&] {
-    const H5Reader in(path);
-    (void)read_fragments(in, impact());
-  });
-  return 0;
+  return fuzz::read_one_file(fuzz::as_bytes(data, size), "fragments", ".h5",
+                             [](const std::string& path) { (void)read_fragments(H5Reader(path), impact()); });
 }

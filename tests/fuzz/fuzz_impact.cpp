@@ -3,16 +3,11 @@
 #include "analysis/analysis_files.hpp"
 #include "fuzz_common.hpp"
 
-extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  dembreak::fuzz::no_hdf5_locking();
-  return 0;
-}
+extern "C" int LLVMFuzzerInitialize(int*, char***) { return dembreak::fuzz::initialize_hdf5(); }
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace dembreak;
-  static const std::string path = fuzz::temp_file("impact", ".h5");
-  fuzz::write_bytes(path, {reinterpret_cast<const char*>(data), size});
-  fuzz::expect_input_error_only([&] {
+  return fuzz::read_one_file(fuzz::as_bytes(data, size), "impact", ".h5", [](const std::string& path) {
     const H5Reader in(path);
     const ImpactState state = read_impact_state(in);
     (void)read_initial_position(in, state.particle_count());
@@ -22,5 +17,4 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     (void)parse_analysis(scene, path);
     (void)parse_master_curve(scene, path);
   });
-  return 0;
 }

@@ -4,16 +4,11 @@
 #include "fuzz_common.hpp"
 #include "io/hdf5.hpp"
 
-extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  dembreak::fuzz::no_hdf5_locking();
-  return 0;
-}
+extern "C" int LLVMFuzzerInitialize(int*, char***) { return dembreak::fuzz::initialize_hdf5(); }
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace dembreak;
-  static const std::string path = fuzz::temp_file("packing", ".h5");
-  fuzz::write_bytes(path, {reinterpret_cast<const char*>(data), size});
-  fuzz::expect_input_error_only([&] {
+  return fuzz::read_one_file(fuzz::as_bytes(data, size), "packing", ".h5", [](const std::string& path) {
     const H5Reader in(path);
     in.require_kind("a packing.h5 from pack", {"pack"});
     const Vec3Array x = in.read_vec3("/particles/position");
@@ -23,5 +18,4 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     (void)in.attr_string("scene");
     (void)in.attr_int("seed");
   });
-  return 0;
 }

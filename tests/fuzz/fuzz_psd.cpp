@@ -6,12 +6,9 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace dembreak;
-  static const std::string path = fuzz::temp_file("psd", ".json");
-  fuzz::write_bytes(path, {reinterpret_cast<const char*>(data), size});
-  fuzz::expect_input_error_only([&] {
+  return fuzz::read_one_file(fuzz::as_bytes(data, size), "psd", ".json", [](const std::string& path) {
     const auto j = read_json(path);
     (void)fit::case_from_psd(j, path, false, false);
     (void)fit::case_from_psd(j, path, true, true);
   });
-  return 0;
 }

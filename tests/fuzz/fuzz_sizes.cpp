@@ -10,30 +10,21 @@ struct Inputs {
 };
 const Inputs& inputs() {
   static const Inputs s = [] {
+    using dembreak::H5Reader;
     Inputs in;
-    const dembreak::H5Reader i(DEMBREAK_SOURCE_DIR "/tests/fuzz/sizes.impact.h5");
-    in.impact = dembreak::read_impact_state(i);
-    const dembreak::H5Reader f(DEMBREAK_SOURCE_DIR "/tests/fuzz/sizes.fragments.h5");
-    in.fragments = dembreak::read_fragments(f, in.impact);
+    in.impact = dembreak::read_impact_state(H5Reader(DEMBREAK_SOURCE_DIR "/tests/fuzz/sizes.impact.h5"));
+    in.fragments = dembreak::read_fragments(H5Reader(DEMBREAK_SOURCE_DIR "/tests/fuzz/sizes.fragments.h5"), in.impact);
     return in;
   }();
   return s;
 }
 }  // namespace
 
-extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  dembreak::fuzz::no_hdf5_locking();
-  (void)inputs();
-  return 0;
-}
+extern "C" int LLVMFuzzerInitialize(int*, char***) { return dembreak::fuzz::initialize_hdf5(inputs); }
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace dembreak;
-  static const std::string path = fuzz::temp_file("sizes", ".h5");
-  fuzz::write_bytes(path, {reinterpret_cast<const char*>(data), size});
-  fuzz::expect_input_error_only([&] {
-    const H5Reader in(path);
-    (void)read_sizes(in, inputs().fragments, inputs().impact);
+  return fuzz::read_one_file(fuzz::as_bytes(data, size), "sizes", ".h5", [](const std::string& path) {
+    (void)read_sizes(H5Reader(path), inputs().fragments, inputs().impact);
   });
-  return 0;
 }

@@ -1,18 +1,34 @@
 #pragma once
-// Small scenes and assemblies built in code for the verification tests (no pack/bond needed).
+// Small scenes and assemblies built in code for the verification tests (no pack/bond needed), and
+// the shipped scenes and the scene reader's messages for the scene tests.
 #include <algorithm>
 #include <string>
 #include <vector>
 
+#include "core/errors.hpp"
 #include "core/rng.hpp"
 #include "core/scene.hpp"
 #include "sim/assembly.hpp"
 
 namespace dembreak::test {
 
+/// The folder of the shipped scenes, data/scenes/, with its trailing slash.
+inline const std::string scenes_dir = std::string(DEMBREAK_SOURCE_DIR) + "/data/scenes/";
+
 /// data/scenes/paper.json with `--set`-style overrides.
 inline Scene paper_scene(const std::vector<std::string>& overrides = {}) {
-  return load_scene(std::string(DEMBREAK_SOURCE_DIR) + "/data/scenes/paper.json", overrides);
+  return load_scene(scenes_dir + "paper.json", overrides);
+}
+
+/// The message of the InputError that parse_scene throws on `j` read as "s.json"; "" when it
+/// parses.
+inline std::string scene_error(const nlohmann::json& j) {
+  try {
+    parse_scene(j, "s.json");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
 }
 
 /// An assembly of the given spheres; bonds (i, j) with r_b = λ min(rA, rB) and L = |xB − xA|.

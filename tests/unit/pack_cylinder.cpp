@@ -13,21 +13,17 @@
 #include "core/errors.hpp"
 #include "pack/container.hpp"
 #include "pack/pack.hpp"
+#include "support/pack_checks.hpp"
 
 using namespace dembreak;
 
 namespace {
 
-AssemblyParams cylinder(double D, double H, double phi, double r_min = 1.15e-3, double r_max = 1.71e-3) {
-  AssemblyParams a;
-  a.shape = "cylinder";
+/// A cylinder of diameter D and height H, the paper's radii.
+AssemblyParams cylinder(double D, double H, double phi) {
+  AssemblyParams a = test::uniform_assembly("cylinder", phi);
   a.diameter = D;
   a.height = H;
-  a.radius_distribution = "uniform";
-  a.particle_radius_min = r_min;
-  a.particle_radius_max = r_max;
-  a.solid_fraction = phi;
-  a.seed = 1;
   return a;
 }
 
@@ -86,10 +82,7 @@ TEST(PackCylinder, EverySphereInsideWithoutOverlap) {
     ASSERT_LE(std::hypot(p.position[i].x(), p.position[i].y()) + p.radius[i], 0.010) << i;
     ASSERT_LE(std::abs(p.position[i].z()) + p.radius[i], 0.020) << i;
   }
-  double worst = 0;
-  for (std::size_t i = 0; i < p.radius.size(); ++i)
-    for (std::size_t j = i + 1; j < p.radius.size(); ++j)
-      worst = std::max(worst, p.radius[i] + p.radius[j] - (p.position[i] - p.position[j]).norm());
+  const double worst = test::brute_max_overlap(p);
   EXPECT_LE(worst, 1e-4 * 1.15e-3);  // the packer's aim (the same bound as the sphere's)
   EXPECT_DOUBLE_EQ(p.stats.max_overlap, std::max(0.0, worst));
   // The packing fills the whole cylinder: spheres touch (within 2 r_max of) both end faces and the side.
@@ -112,15 +105,8 @@ TEST(PackCylinder, SolidFractionAndRadii) {
   EXPECT_NEAR(p.stats.solid_fraction, phi, 1e-12);
   // φ scatters about the target with σ = φ CV(r³)/√N, CV(r³) = 0.33: 4σ.
   EXPECT_NEAR(phi, 0.585, 4 * 0.585 * 0.33 / std::sqrt(static_cast<double>(p.radius.size())));
-  std::vector<double> r = p.radius;
-  std::sort(r.begin(), r.end());
-  double d = 0;
-  const double n = static_cast<double>(r.size());
-  for (std::size_t i = 0; i < r.size(); ++i) {
-    const double f = (r[i] - 1.15e-3) / 0.56e-3;
-    d = std::max({d, (i + 1) / n - f, f - i / n});
-  }
-  EXPECT_LT(d, std::sqrt(-0.5 * std::log(0.005)) / std::sqrt(n));  // KS at the 1 % level
+  // KS at the 1 % level.
+  EXPECT_LT(test::ks_uniform(p.radius, 1.15e-3, 1.71e-3), test::ks_critical(p.radius.size(), 0.01));
 }
 
 TEST(PackCylinder, DeterministicForASeed) {

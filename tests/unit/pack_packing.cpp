@@ -10,45 +10,20 @@
 
 #include "core/errors.hpp"
 #include "pack/pack.hpp"
+#include "support/pack_checks.hpp"
 
 using namespace dembreak;
+using test::brute_max_overlap;
+using test::ks_critical;
+using test::ks_uniform;
 
 namespace {
 
+/// A sphere of radius R.
 AssemblyParams assembly(double R, double phi, double r_min = 1.15e-3, double r_max = 1.71e-3) {
-  AssemblyParams a;
-  a.shape = "sphere";
+  AssemblyParams a = test::uniform_assembly("sphere", phi, r_min, r_max);
   a.radius = R;
-  a.radius_distribution = "uniform";
-  a.particle_radius_min = r_min;
-  a.particle_radius_max = r_max;
-  a.solid_fraction = phi;
-  a.seed = 1;
   return a;
-}
-
-/// Kolmogorov–Smirnov statistic D = sup |F_n(r) − F(r)| against uniform on [lo, hi].
-double ks_uniform(std::vector<double> r, double lo, double hi) {
-  std::sort(r.begin(), r.end());
-  const double n = static_cast<double>(r.size());
-  double d = 0;
-  for (std::size_t i = 0; i < r.size(); ++i) {
-    const double f = std::clamp((r[i] - lo) / (hi - lo), 0.0, 1.0);
-    d = std::max({d, static_cast<double>(i + 1) / n - f, f - static_cast<double>(i) / n});
-  }
-  return d;
-}
-/// Asymptotic critical value of D at level alpha: sqrt(−ln(alpha/2) / 2) / sqrt(n) (the exact
-/// distribution is within 1 % of it for n ≥ 80).
-double ks_critical(std::size_t n, double alpha) { return std::sqrt(-0.5 * std::log(alpha / 2)) / std::sqrt(static_cast<double>(n)); }
-
-/// Brute-force largest overlap rA + rB − |xA − xB| over all pairs.
-double brute_max_overlap(const Packing& p) {
-  double worst = 0;
-  for (std::size_t i = 0; i < p.radius.size(); ++i)
-    for (std::size_t j = i + 1; j < p.radius.size(); ++j)
-      worst = std::max(worst, p.radius[i] + p.radius[j] - (p.position[i] - p.position[j]).norm());
-  return worst;
 }
 
 /// Morton code by interleaving bit by bit (independent of the library's magic-number spread).

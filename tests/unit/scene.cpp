@@ -3,23 +3,15 @@
 #include "core/errors.hpp"
 #include "core/scene.hpp"
 #include "io/json_io.hpp"
+#include "support/test_scene.hpp"
 
 using namespace dembreak;
 using nlohmann::json;
 
 namespace {
-const std::string scenes = std::string(DEMBREAK_SOURCE_DIR) + "/data/scenes/";
-
+const std::string& scenes = test::scenes_dir;
 json paper() { return read_json(scenes + "paper.json"); }
-
-std::string error_of(const json& j) {
-  try {
-    parse_scene(j, "s.json");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+const auto error_of = test::scene_error;
 }  // namespace
 
 TEST(Scene, PaperValuesAreTheTables) {

@@ -9,21 +9,11 @@
 #include "bond/bond.hpp"
 #include "core/scene.hpp"
 #include "pack/pack.hpp"
+#include "support/pack_checks.hpp"
 
 using namespace dembreak;
 
 namespace {
-double ks_uniform(std::vector<double> r, double lo, double hi) {
-  std::sort(r.begin(), r.end());
-  const double n = static_cast<double>(r.size());
-  double d = 0;
-  for (std::size_t i = 0; i < r.size(); ++i) {
-    const double f = (r[i] - lo) / (hi - lo);
-    d = std::max({d, static_cast<double>(i + 1) / n - f, f - static_cast<double>(i) / n});
-  }
-  return d;
-}
-
 void check_scene(const std::string& name, double expected_count, double bonds_lo, double bonds_hi) {
   const Scene s = load_scene(std::string(DEMBREAK_SOURCE_DIR) + "/data/scenes/" + name + ".json");
   const auto start = std::chrono::steady_clock::now();
@@ -35,7 +25,7 @@ void check_scene(const std::string& name, double expected_count, double bonds_lo
   EXPECT_LE(p.stats.max_overlap_ratio, 1e-4);  // the aim; the limit is 1e-2
   for (std::size_t i = 0; i < p.radius.size(); ++i) ASSERT_LE(p.position[i].norm() + p.radius[i], a.radius) << i;
   // KS at the 1 % level: D < 1.628 / √N.
-  EXPECT_LT(ks_uniform(p.radius, a.particle_radius_min, a.particle_radius_max),
+  EXPECT_LT(test::ks_uniform(p.radius, a.particle_radius_min, a.particle_radius_max),
             1.628 / std::sqrt(static_cast<double>(p.radius.size())));
   const Bonds b = make_bonds(p.position, p.radius, s.bond.contact_radius_multiplier, s.bond.radius_multiplier);
   const BondStats st = bond_stats(b, p.radius.size());

@@ -25,11 +25,9 @@ import math
 import os
 import re
 import statistics
-import subprocess
 import sys
-import time
 
-from script_io import ScriptError, main_guard, run, write_atomic, write_json_atomic
+from script_io import ScriptError, error_line, main_guard, run, run_measured, write_atomic, write_json_atomic
 
 COLUMNS = ["knob", "setting", "seed", "angle_deg", "velocity", "status", "particles", "solid_fraction",
            "bonds", "time_step", "steps", "damage_ratio", "breakage_ratio", "fragments", "max_energy_error",
@@ -38,15 +36,9 @@ COLUMNS = ["knob", "setting", "seed", "angle_deg", "velocity", "status", "partic
 
 def expect_abort(out, command):
     """Run COMMAND; record exit code and last stderr line. A run that does not abort is recorded too."""
-    start = time.monotonic()
-    try:
-        proc = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, check=False)
-    except FileNotFoundError:
-        raise ScriptError(f"{command[0]}: no such program") from None
-    wall = time.monotonic() - start
-    lines = [l for l in proc.stderr.splitlines() if "error:" in l] or proc.stderr.strip().splitlines()[-1:]
+    proc, wall, _ = run_measured(command)
     record = {"command": command, "exit_code": proc.returncode, "wall_seconds": round(wall, 3),
-              "aborted": proc.returncode == 1, "message": lines[-1] if lines else "",
+              "aborted": proc.returncode == 1, "message": error_line(proc.stderr),
               "summary": proc.stdout.strip()}
     output = command[command.index("-o") + 1] if "-o" in command else None
     if output and os.path.exists(output):
@@ -127,6 +119,15 @@ def rel(a, b):
     return (a - b) / b if b else float("nan")
 
 
+def table_head(title, notes, columns, left=()):
+    """The lines that open a section: its heading, each note as a paragraph and the head of its
+    Markdown table (every column right-aligned but those named in `left`)."""
+    lines = [f"## {title}", ""]
+    for note in notes:
+        lines += [note, ""]
+    return lines + ["| " + " | ".join(columns) + " |", "|" + "".join("---|" if c in left else "---:|" for c in columns)]
+
+
 def tables(rows):
     md = []
     angles = sorted({r["angle_deg"] for r in rows})
@@ -134,10 +135,10 @@ def tables(rows):
 
     xi = [r for r in rows if r["knob"] == "time-step factor"]
     if xi:
-        md += ["## Time-step factor ξ (Eq. 16)", "",
-               "ΔD_r: relative difference of the damage ratio from the smallest ξ.", "",
-               "| θ (°) | ξ | status | Δt (s) | steps | D_r | ΔD_r | B_r | fragments | energy error | CPU (s) | bond-steps/s |",
-               "|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+        md += table_head("Time-step factor ξ (Eq. 16)",
+                         ["ΔD_r: relative difference of the damage ratio from the smallest ξ."],
+                         ["θ (°)", "ξ", "status", "Δt (s)", "steps", "D_r", "ΔD_r", "B_r", "fragments", "energy error",
+                          "CPU (s)", "bond-steps/s"], left={"status"})
         for a in angles:
             sub = sorted([r for r in xi if r["angle_deg"] == a], key=lambda r: float(r["setting"]))
             ref = next((r for r in sub if r["status"] == "ok"), None)
@@ -155,10 +156,10 @@ def tables(rows):
 
     res = [r for r in ok if r["knob"] == "resolution R/r"]
     if res:
-        md += ["## Resolution R/r̄ (particle radii scaled, assembly radius, materials and bond strengths fixed)", "",
-               "Per setting: mean ± sample standard deviation over the pack seeds; ΔD_r from the finest mean.", "",
-               "| θ (°) | R/r̄ | seeds | particles | φ | bonds | D_r | sd | ΔD_r | B_r | fragments | energy error | CPU (s) | bond-steps/s |",
-               "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+        md += table_head("Resolution R/r̄ (particle radii scaled, assembly radius, materials and bond strengths fixed)",
+                         ["Per setting: mean ± sample standard deviation over the pack seeds; ΔD_r from the finest mean."],
+                         ["θ (°)", "R/r̄", "seeds", "particles", "φ", "bonds", "D_r", "sd", "ΔD_r", "B_r", "fragments",
+                          "energy error", "CPU (s)", "bond-steps/s"])
         for a in angles:
             by_k = {}
             for r in res:
@@ -180,9 +181,9 @@ def tables(rows):
 
     sw = [r for r in ok if r["knob"] == "switch"]
     if sw:
-        md += ["## Physics switches (one changed at a time from the scene)", "",
-               "| θ (°) | switch | D_r | ΔD_r | B_r | fragments | energy error | steps | CPU (s) | bond-steps/s | cost vs base |",
-               "|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+        md += table_head("Physics switches (one changed at a time from the scene)", [],
+                         ["θ (°)", "switch", "D_r", "ΔD_r", "B_r", "fragments", "energy error", "steps", "CPU (s)",
+                          "bond-steps/s", "cost vs base"], left={"switch"})
         for a in angles:
             sub = [r for r in sw if r["angle_deg"] == a]
             base = next((r for r in sub if r["setting"] == "base"), None)

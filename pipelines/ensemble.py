@@ -27,15 +27,12 @@ import json
 import math
 import os
 import random
-import resource
-import subprocess
 import sys
 import tempfile
-import time
 from datetime import datetime, timezone
 
 import stats
-from script_io import ScriptError, fail, main_guard, read_json, write_json_atomic
+from script_io import ScriptError, error_line, fail, main_guard, read_json, run_measured, write_json_atomic
 
 PARAMETERS = ("f_mat", "w_min", "psi")
 BOOTSTRAP_LIMIT = 1000
@@ -104,15 +101,7 @@ def run_fit(tool, psds, out, echo=False):
     command = [tool] + psds + ["-o", out]
     if echo:
         print("+ " + " ".join(command), flush=True)
-    before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    start = time.monotonic()
-    try:
-        proc = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, check=False)
-    except FileNotFoundError:
-        raise ScriptError(f"{tool}: no such program (build it: make -f Makefile.workflow build)") from None
-    wall = time.monotonic() - start
-    after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    proc, wall, cpu = run_measured(command, " (build it: make -f Makefile.workflow build)")
     if proc.returncode not in (0, 2):
         last = proc.stderr.strip().splitlines()[-1:] or [f"killed by signal {-proc.returncode}"]
         raise ScriptError(f"{' '.join(command[:1] + ['...', '-o', out])}: fit-master-curve failed "
@@ -122,8 +111,7 @@ def run_fit(tool, psds, out, echo=False):
 
 def refusal(stderr):
     """The tool's one-line reason, without its `fit-master-curve: error: ` prefix."""
-    lines = [l for l in stderr.strip().splitlines() if "error:" in l] or stderr.strip().splitlines()[-1:]
-    line = lines[-1] if lines else "fit-master-curve refused the data"
+    line = error_line(stderr) or "fit-master-curve refused the data"
     return line.split("error: ", 1)[1] if "error: " in line else line
 
 

@@ -9,11 +9,15 @@ write and one way to run an external program.
   rename), like the tools' outputs (docs/architecture.md, "Conventions").
 - `run(command, what)`: an external program; a missing program or a non-zero exit fails with
   exit 1 naming it and the last line of its stderr.
+- `run_measured(command)`: an external program whose exit code the caller judges, with its wall
+  and CPU time; `error_line(stderr)` its reason.
 """
 import json
 import os
+import resource
 import subprocess
 import sys
+import time
 
 
 class ScriptError(Exception):
@@ -85,3 +89,24 @@ def run(command, what=None, **kwargs):
         raise ScriptError(f"{what or command[0]} failed (exit {proc.returncode})"
                           f"{': ' + last[0] if last else ''}")
     return proc
+
+
+def run_measured(command, missing=""):
+    """(proc, wall seconds, CPU seconds) of subprocess.run(command, text=True, stdout and stderr
+    captured) whatever its exit code; the CPU time is user + system of the finished children.
+    ScriptError when it cannot start ("<program>: no such program", then `missing`)."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    start = time.monotonic()
+    try:
+        proc = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, check=False)
+    except FileNotFoundError:
+        raise ScriptError(f"{command[0]}: no such program{missing}") from None
+    wall = time.monotonic() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return proc, wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+
+
+def error_line(stderr):
+    """The last line of a program's stderr that holds "error:", else its last line ("" if none)."""
+    lines = stderr.strip().splitlines()
+    return ([l for l in lines if "error:" in l] or lines[-1:] or [""])[-1]

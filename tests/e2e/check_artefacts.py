@@ -20,8 +20,10 @@ failures = []
 
 
 def check(condition, message):
+    """Counts and prints a failure when `condition` is false; returns it."""
     if not condition:
         failures.append(message)
+        print(f"FAIL: {message}")
     return condition
 
 
@@ -127,8 +129,6 @@ def main(argv):
         if name != "fig20_master_curve":
             check(os.path.exists(svg) and "<svg" in open(svg, encoding="utf-8").read(), f"{svg}: missing or not SVG")
 
-    for f in failures:
-        print(f"FAIL: {f}")
     print(f"check_artefacts: {len(cases)} cases, {n} particles, {m} bonds, {len(failures)} failures")
     return 1 if failures else 0
 

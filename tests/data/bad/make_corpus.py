@@ -167,6 +167,16 @@ def empty_cases(kind, position, datasets):
         add(f"{kind}_{ds.strip('/').replace('/', '_')}_empty", position, msg, copy_then(position, emptied(ds)))
 
 
+def hdf5_reader(kind, wrong, wrong_message, nans, empties, more=(), empty_position=None):
+    """The cases of a reader of one HDF5 kind (the input at position `kind`): hdf5_generic, nan_cases,
+    the `more` cases (name, message, make), then empty_cases (at `empty_position`, default `kind`)."""
+    hdf5_generic(kind, kind, wrong, wrong_message)
+    nan_cases(kind, kind, nans)
+    for name, message, make in more:
+        add(name, kind, message, make)
+    empty_cases(kind, empty_position or kind, empties)
+
+
 NAN, INF = np.nan, np.inf
 
 # scene.json, read by every scene tool (pack here); the scene_* cases beside this folder are more.
@@ -179,25 +189,23 @@ add("scene_inf_string", "scene", "numerics.end_time: must be a number",
     lambda p: open(p, "w").write(open(TINY).read().replace('"end_time": 2e-4', '"end_time": "inf"')))
 
 # packing.h5, read by bond.
-hdf5_generic("packing", "packing", "sizes.h5", "is a sizes.h5 (written by fit-ellipsoid), not a packing.h5 from pack")
-nan_cases("packing", "packing", [
+hdf5_reader("packing", "sizes.h5", "is a sizes.h5 (written by fit-ellipsoid), not a packing.h5 from pack", [
     ("/particles/position", 4, NAN, "dataset /particles/position: row 1: must be finite, got ("),
     ("/particles/position", 0, INF, "dataset /particles/position: row 0: must be finite, got (inf"),
     ("/particles/radius", 3, NAN, "dataset /particles/radius: entry 3: must be finite and > 0, got nan"),
     ("/particles/radius", 0, -INF, "dataset /particles/radius: entry 0: must be finite and > 0, got -inf"),
-    ("/particles/mass", 2, NAN, "/particles/mass: must be finite and > 0, got nan at index 2")])
-empty_cases("packing", "packing", [("/particles/position", "/particles/position: holds no particles")])
+    ("/particles/mass", 2, NAN, "/particles/mass: must be finite and > 0, got nan at index 2")],
+    [("/particles/position", "/particles/position: holds no particles")])
 
 # assembly.h5, read by simulate.
-hdf5_generic("assembly", "assembly", "fragments.h5",
-             "is a fragments.h5 (written by label-fragments), not an assembly.h5 from bond (or a packing.h5 from pack)")
-nan_cases("assembly", "assembly", [
-    ("/particles/position", 7, NAN, "dataset /particles/position: row 2: must be finite, got ("),
-    ("/particles/radius", 1, INF, "dataset /particles/radius: entry 1: must be finite and > 0, got inf"),
-    ("/bonds/radius", 5, NAN, "dataset /bonds/radius: entry 5: must be finite and > 0, got nan"),
-    ("/bonds/length", 2, INF, "dataset /bonds/length: entry 2: must be finite and > 0, got inf")])
-empty_cases("assembly", "assembly", [("/particles/position", "/particles/position: holds no particles"),
-                                     ("/bonds/radius", "dataset /bonds/radius: must have")])
+hdf5_reader("assembly", "fragments.h5",
+            "is a fragments.h5 (written by label-fragments), not an assembly.h5 from bond (or a packing.h5 from pack)", [
+                ("/particles/position", 7, NAN, "dataset /particles/position: row 2: must be finite, got ("),
+                ("/particles/radius", 1, INF, "dataset /particles/radius: entry 1: must be finite and > 0, got inf"),
+                ("/bonds/radius", 5, NAN, "dataset /bonds/radius: entry 5: must be finite and > 0, got nan"),
+                ("/bonds/length", 2, INF, "dataset /bonds/length: entry 2: must be finite and > 0, got inf")],
+            [("/particles/position", "/particles/position: holds no particles"),
+             ("/bonds/radius", "dataset /bonds/radius: must have")])
 
 # impact.h5, read by label-fragments (and, second position, by fit-ellipsoid).
 hdf5_generic("impact", "impact", "fragments.h5",
@@ -214,23 +222,19 @@ empty_cases("impact", "impact", [("/particles/position", "dataset /particles/rad
                                  ("/bonds/intact", "dataset /bonds/intact: must have 11 rows, has 0")])
 
 # fragments.h5, read by fit-ellipsoid (and size-distribution).
-hdf5_generic("fragments", "fragments", "sizes.h5",
-             "is a sizes.h5 (written by fit-ellipsoid), not a fragments.h5 from label-fragments")
-nan_cases("fragments", "fragments", [
+hdf5_reader("fragments", "sizes.h5", "is a sizes.h5 (written by fit-ellipsoid), not a fragments.h5 from label-fragments", [
     ("/fragments/mass", 0, NAN, "dataset /fragments/mass: fragment 0 has mass nan but 4 in"),
-    ("/particles/fragment", 0, 99, "dataset /particles/fragment: entry 0: must be a fragment id in [0, 8), got 99")])
-empty_cases("fragments", "fragments-psd", [("/particles/fragment", "dataset /particles/fragment: has 0 entries but")])
+    ("/particles/fragment", 0, 99, "dataset /particles/fragment: entry 0: must be a fragment id in [0, 8), got 99")],
+    [("/particles/fragment", "dataset /particles/fragment: has 0 entries but")], empty_position="fragments-psd")
 
 # sizes.h5, read by size-distribution.
-hdf5_generic("sizes", "sizes", "fragments.h5",
-             "is a fragments.h5 (written by label-fragments), not a sizes.h5 from fit-ellipsoid")
-nan_cases("sizes", "sizes", [
+hdf5_reader("sizes", "fragments.h5", "is a fragments.h5 (written by label-fragments), not a sizes.h5 from fit-ellipsoid", [
     ("/sizes/D2", 1, NAN, "dataset /sizes/D2: entry 1: must be finite and > 0, got nan"),
     ("/sizes/D1", 1, INF, "dataset /sizes/D1: entry 1: must be finite and > 0, got inf"),
     ("/sizes/mass", 4, NAN, "dataset /sizes/mass: fragment 4 has mass nan but 1 in"),
-    ("/sizes/semi_axes", 0, NAN, "dataset /sizes/semi_axes: row 0: must be finite, got (nan,")])
-add("sizes_l0_nan", "sizes", "attribute l0: must be > 0, got nan", copy_then("sizes", attr("l0", np.nan)))
-empty_cases("sizes", "sizes", [("/sizes/D2", "dataset /sizes/D2: has 0 entries but")])
+    ("/sizes/semi_axes", 0, NAN, "dataset /sizes/semi_axes: row 0: must be finite, got (nan,")],
+    [("/sizes/D2", "dataset /sizes/D2: has 0 entries but")],
+    more=[("sizes_l0_nan", "attribute l0: must be > 0, got nan", copy_then("sizes", attr("l0", np.nan)))])
 
 # psd.json, read by fit-master-curve (the second of five files).
 def psd_edit(fn):

@@ -19,6 +19,7 @@ while IFS=$'\t' read -r name tool args message; do
   args=${args//@GOOD\//$BAD/corpus/good/}
   args=${args//@CASE\//$BAD/corpus/}
   args=${args//@OUT@/$WORK/out/result}
+  args=${args//@SRC\//$SRC/}
   args=${args//@/}
   file=$(echo "$args" | tr ' ' '\n' | grep -F "$BAD/corpus/$name." | head -n 1)
   # shellcheck disable=SC2086  # the arguments are words without spaces

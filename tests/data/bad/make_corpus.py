@@ -7,7 +7,8 @@ The good files (corpus/good/) are a hand-built 12-sphere impact (tests/data/anal
 and what the tools make of it, and the tiny scene's packing and assembly. Every case changes one
 thing in one good file; manifest.tsv lists each case as
     name <TAB> tool <TAB> arguments <TAB> message
-with @GOOD/x@ for a good file, @CASE@ for the case's file and @OUT@ for the output. The message
+with @GOOD/x@ for a good file, @CASE@ for the case's file, @OUT@ for the output and @SRC/x for a
+file of the source tree (paths stay relative to the clone). The message
 is the text the tool's error (exit 2) must contain; README.md lists the cases. Re-run after a
 change to a file format; review the diff of manifest.tsv.
 """
@@ -59,8 +60,8 @@ cases = []  # (name, tool, args, message)
 # The command line of each tool with one input replaced by @CASE@.
 COMMANDS = {
     "scene": ("pack", "@CASE@ -o @OUT@"),
-    "packing": ("bond", f"{TINY} @CASE@ -o @OUT@"),
-    "assembly": ("simulate", f"{TINY} @CASE@ --velocity 10 --angle 90 --end-time 1e-6 --threads 1 -o @OUT@"),
+    "packing": ("bond", "@SRC/data/scenes/tiny.json @CASE@ -o @OUT@"),
+    "assembly": ("simulate", "@SRC/data/scenes/tiny.json @CASE@ --velocity 10 --angle 90 --end-time 1e-6 --threads 1 -o @OUT@"),
     "impact": ("label-fragments", "@CASE@ -o @OUT@"),
     "impact-fit": ("fit-ellipsoid", "@CASE@ @GOOD/fragments.h5@ -o @OUT@"),
     "fragments": ("fit-ellipsoid", "@GOOD/impact.h5@ @CASE@ -o @OUT@"),

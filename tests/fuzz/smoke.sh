@@ -33,7 +33,7 @@ for f in "$WORK"/crash-* "$WORK"/leak-* "$WORK"/timeout-* "$WORK"/oom-*; do
     timeout-*) if echo "$frames" | grep -q "libhdf5"; then frame=$(echo "$frames" | grep -m1 "libhdf5"); fi ;;
   esac
   if [ -z "$frame" ]; then
-    echo "note: $(basename "$f"): passes on replay (slow under load, not a hang)"
+    echo "note: $(basename "$f"): does not reproduce when replayed alone (a timeout or memory limit hit under load)"
   elif echo "$frame" | grep -q "libhdf5"; then
     hdf5=$((hdf5 + 1))
     echo "note: $(basename "$f"): inside libhdf5: $(echo "$frame" | grep -oE ' in [^ ]+' | head -n 1)"

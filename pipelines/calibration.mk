@@ -66,3 +66,42 @@ $(CAL)/%/test.h5: $$(CAL)/seed$$(call cal_seed,$$*)/assembly.h5 data/scenes/$$(c
 
 $(CAL)/%/strength.json: $(CAL)/%/test.h5 $(BIN)/measure-strength
 	@$(BIN)/measure-strength $< -o $@
+
+# Calibration of the bond strengths (docs/workflow.md "Calibration of the bond strengths"): the
+# bond tensile strength S_T (S_S = S_T, S_C = the scene's S_C / S_T × S_T) at which the CAL_TARGET
+# test of CAL_SIZE on packing seed(s) CAL_SEEDS gives CAL_TARGET_MPA within CAL_TOLERANCE; every
+# trial a real platen test at CAL_SPEED (pipelines/calibrate_strength.py). Resumes: a rerun reuses
+# the finished trials.
+#   make -f Makefile.workflow calibrate-strength CAL_TARGET=ucs CAL_TARGET_MPA=27.9 CAL_SEEDS=1
+# Layout under $(CAL)/search-<test>/: trial_<k>/s<S>/{test.h5,strength.json,run.json}, search.json,
+# report.md.
+CAL_TARGET     ?=
+CAL_TARGET_MPA ?=
+CAL_TOLERANCE  ?= 0.02
+CAL_MAX_TRIALS ?= 8
+CAL_SEARCH_SET ?=
+CAL_SEARCH     ?= $(CAL)/search-$(CAL_TARGET)
+CAL_SEARCH_PY  := pipelines/calibrate_strength.py
+
+.PHONY: calibrate-strength dag-calibrate-strength
+# Bad input stops here, before any build or run (exit 2 naming the variable and the value).
+ifneq ($(filter calibrate-strength dag-calibrate-strength,$(MAKECMDGOALS)),)
+cal_search_error := $(shell $(CAL_PY) $(CAL_SEARCH_PY) --check --test '$(CAL_TARGET)' \
+  --target-mpa '$(CAL_TARGET_MPA)' --scene 'data/scenes/$(CAL_TARGET)-$(CAL_SIZE).json' --seeds '$(CAL_SEEDS)' 2>&1 >/dev/null)
+ifneq ($(strip $(cal_search_error)),)
+$(error $(cal_search_error))
+endif
+endif
+
+ifeq ($(origin BIN),command line)
+calibrate-strength: dag-calibrate-strength
+else
+calibrate-strength: build
+	@$(MAKE) --no-print-directory -f Makefile.workflow dag-calibrate-strength
+endif
+
+dag-calibrate-strength: $(foreach s,$(CAL_SEEDS),$(CAL)/seed$(s)/assembly.h5) $(BIN)/simulate $(BIN)/measure-strength
+	$(CAL_PY) $(CAL_SEARCH_PY) --bin $(BIN) --test $(CAL_TARGET) --target-mpa $(CAL_TARGET_MPA) \
+	  --scene data/scenes/$(CAL_TARGET)-$(CAL_SIZE).json --seeds "$(CAL_SEEDS)" --assembly-dir $(CAL) \
+	  --speed $(CAL_SPEED) --threads $(CAL_THREADS) --tolerance $(CAL_TOLERANCE) --max-trials $(CAL_MAX_TRIALS) \
+	  --out $(CAL_SEARCH) $(foreach kv,$(CAL_SEARCH_SET),--set $(kv))

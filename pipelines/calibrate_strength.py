@@ -364,8 +364,9 @@ def validate(args):
             kind = scene["loading"]["type"]
             bond = scene["bond"]
             s_t, s_c = float(bond["tensile_strength"]), float(bond["compressive_strength"])
+            float(scene["numerics"]["time_step_factor"])
         except (OSError, ValueError, KeyError, TypeError) as e:
-            raise InputError(f"--scene: {args.scene}: not a loading scene with bond strengths ({type(e).__name__}: {e})")
+            raise InputError(f"--scene: {args.scene}: not a loading scene with bond strengths and numerics.time_step_factor ({type(e).__name__}: {e})")
         if kind != LOADING[args.test]:
             raise InputError(f"--scene: {args.scene}: loading.type is '{kind}', the test {args.test} needs '{LOADING[args.test]}'")
         if not (s_t > 0 and s_c > 0):
@@ -410,7 +411,7 @@ def time_step_factor(scene, extra):
         key, value = kv.split("=", 1)
         if key == "numerics.time_step_factor":
             return float(value)
-    return float(scene.get("numerics", {}).get("time_step_factor", 0.1))
+    return float(scene["numerics"]["time_step_factor"])
 
 
 def version(program):

@@ -45,6 +45,10 @@ struct BondParams {
   double contact_radius_multiplier = 0;  // η: bond when |xA − xB| ≤ η (rA + rB)
   double radius_multiplier = 0;          // λ: r_b = λ min(rA, rB)
   double shear_form_factor = 10.0 / 9.0; // f_s of the Timoshenko shear term φ
+  /// bond.tensile_stress: "eq11" (σ_T = F_βx/A + r_b|M⊥|/I, the paper's Eq. 11), "minus_bending"
+  /// (F_βx/A − r_b|M⊥|/I) or "half_bending" (F_βx/A + r_b|M⊥|/(2I)); docs/physics.md.
+  std::string tensile_stress = "eq11";
+  double tension_bending = 1.0;          // c of σ_T = F_βx/A + c r_b|M⊥|/I for tensile_stress
 };
 
 struct ContactParams {

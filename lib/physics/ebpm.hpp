@@ -45,13 +45,15 @@ std::array<double, 144> stiffness_matrix(const Stiffness& k);
 /// L (M_α² − M_α M_β + M_β²) / (6 E I) + (M_α + M_β)² φ L / (24 E I) (bending plus shear).
 double strain_energy(const Stiffness& k, const Dof12& F);
 
-/// Stresses of Eqs 9–13 from the current end loads.
+/// Stresses of Eqs 9–13 from the current end loads. `tension_bending` is c in
+/// σ_T = F_βx/A + c r_b|M⊥|/I: 1 is Eq. 11 (the default); the scene's bond.tensile_stress picks
+/// −1 or ½ to test other codes' conventions (docs/physics.md, "Tensile stress convention").
 struct Stresses {
   double tension = 0;      // σ_T,max = max_i F_βx/A + r_b |M_i⊥| / I
   double compression = 0;  // −min_i σ_C,i = max_i (r_b |M_i⊥| / I − F_βx/A)
   double shear = 0;        // τ_max = |M_αx| r_b / (2 I) + 4 |F_α⊥| / (3 A)
 };
-Stresses stresses(const Stiffness& k, const Dof12& F);
+Stresses stresses(const Stiffness& k, const Dof12& F, double tension_bending = 1.0);
 
 using dembreak::FailureMode;  // the modes of /bonds/failure_mode (core/bond_network.hpp)
 
@@ -122,13 +124,13 @@ inline Dof12 load_increment(const Stiffness& k, const Dof12& du) {
   return f;
 }
 
-inline Stresses stresses(const Stiffness& k, const Dof12& F) {
+inline Stresses stresses(const Stiffness& k, const Dof12& F, double tension_bending) {
   const double axial = F[B_F] / k.area;  // F_βx / A_b, > 0 in tension (Eq. 9)
   const double bend_a = k.radius * std::sqrt(F[A_M + 1] * F[A_M + 1] + F[A_M + 2] * F[A_M + 2]) / k.inertia;
   const double bend_b = k.radius * std::sqrt(F[B_M + 1] * F[B_M + 1] + F[B_M + 2] * F[B_M + 2]) / k.inertia;
   const double bend = std::max(bend_a, bend_b);
   Stresses s;
-  s.tension = axial + bend;       // Eqs 9, 11
+  s.tension = axial + tension_bending * bend;  // Eqs 9, 11 (c = 1: exactly axial + bend)
   s.compression = bend - axial;   // Eqs 10, 12: −min_i σ_C,i
   s.shear = std::abs(F[A_M]) * k.radius / (2 * k.inertia) +
             4 * std::sqrt(F[A_F + 1] * F[A_F + 1] + F[A_F + 2] * F[A_F + 2]) / (3 * k.area);  // Eq. 13

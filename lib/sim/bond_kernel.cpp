@@ -38,6 +38,7 @@ BondState make_bond_state(const BondSet& bonds) {
   s.a = bonds.a;
   s.b = bonds.b;
   s.stiffness = bonds.stiffness;
+  s.tension_bending = bonds.tension_bending;
   for (auto* v : {&s.area, &s.radius, &s.inertia, &s.axial, &s.torsional, &s.kb_a, &s.kb_b, &s.kb_c, &s.kb_d,
                   &s.s_tensile, &s.s_compressive, &s.s_shear, &s.fx0, &s.fx1, &s.fx2, &s.fy0, &s.fy1, &s.fy2})
     v->resize(m);
@@ -145,6 +146,7 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void advance_bonds(
   double* __restrict half_work = s.half_work.data();
   const double* __restrict alive = s.alive.data();
   double* __restrict spin = s.spin.data();
+  const double c_bend = s.tension_bending;
   Scratch g;
 
   for (std::size_t block = begin; block < end; block += kBlock) {
@@ -288,7 +290,7 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void advance_bonds(
       const double bend_a = radius[k] * std::sqrt(F4 * F4 + F5 * F5) / inertia[k];
       const double bend_b = radius[k] * std::sqrt(F10 * F10 + F11 * F11) / inertia[k];
       const double bend = bend_a < bend_b ? bend_b : bend_a;
-      const double tension = ax + bend, compression = bend - ax;
+      const double tension = ax + c_bend * bend, compression = bend - ax;
       const double shear =
           std::abs(F3) * radius[k] / (2 * inertia[k]) + 4 * std::sqrt(F1 * F1 + F2 * F2) / (3 * area[k]);
       const double rt = tension / st[k], rc = compression / sc[k], rs = shear / ss[k];
@@ -332,7 +334,7 @@ void advance_bond_scalar(BondState& s, std::size_t k, const Vec3Array& x, const 
   s.set_frame(k, frame);
   s.set_load(k, F);
   double ratio = 0;
-  const FailureMode mode = ebpm::failure(ebpm::stresses(s.stiffness[k], F), s.strength(k), &ratio);
+  const FailureMode mode = ebpm::failure(ebpm::stresses(s.stiffness[k], F, s.tension_bending), s.strength(k), &ratio);
   s.ratio[k] = ratio;
   double hw = 0;
   for (std::size_t q = 0; q < 12; ++q) hw += F[q] * du[q];

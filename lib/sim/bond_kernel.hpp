@@ -31,6 +31,7 @@ struct BondState {
   // blocks: kb_a = 12 s, kb_b = 6 s L, kb_c = (4 + φ) s L², kb_d = (2 − φ) s L².
   std::vector<double> area, radius, inertia, axial, torsional, kb_a, kb_b, kb_c, kb_d;
   std::vector<double> s_tensile, s_compressive, s_shear;
+  double tension_bending = 1.0;  // c of σ_T = F_βx/A + c r_b|M⊥|/I (ebpm::stresses)
   std::vector<double> fx0, fx1, fx2, fy0, fy1, fy2;  // frame x̂ and ŷ
   // The end loads F = K u in local components. F_β (force) = −F_α and M_βx = −M_αx exactly, so
   // only these eight are stored.

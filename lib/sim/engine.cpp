@@ -315,7 +315,8 @@ void Engine::process_breaks() {
       advance_bond_scalar(bonds_, b, x_, v_, w_, dt_);
       if (!(bonds_.ratio[b] >= 1)) continue;
     }
-    const FailureMode mode = ebpm::failure(ebpm::stresses(bonds_.stiffness[b], bonds_.load(b)), bonds_.strength(b));
+    const FailureMode mode = ebpm::failure(ebpm::stresses(bonds_.stiffness[b], bonds_.load(b), bonds_.tension_bending),
+                                              bonds_.strength(b));
     bonds_.set_broken(b);
     any = true;
     mode_[b] = static_cast<std::int8_t>(mode);

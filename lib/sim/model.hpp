@@ -32,6 +32,7 @@ struct BondSet {
   std::vector<ebpm::Stiffness> stiffness;
   std::vector<ebpm::Strengths> strength;
   std::vector<ebpm::Frame> frame;         // initial local frames (x̂ along the bond)
+  double tension_bending = 1.0;           // c of σ_T (ebpm::stresses; bond.tensile_stress)
   std::size_t size() const { return a.size(); }
 };
 

@@ -135,6 +135,15 @@ TEST(EbpmStresses, EquationsNineToThirteen) {
   C[B_F] = -1000;
   C[A_F] = 1000;
   EXPECT_EQ(failure(stresses(k, C), Strengths{1, 1000 / A * 0.9, 1}), FailureMode::compression);
+  // The other tensile-stress conventions (bond.tensile_stress) change σ_T only.
+  const Stresses minus = stresses(k, F, -1.0), half = stresses(k, F, 0.5);
+  EXPECT_NEAR(minus.tension, 100 / A - rb * 0.04 / I, 1e-9 * s.tension);
+  EXPECT_NEAR(half.tension, 100 / A + rb * 0.04 / (2 * I), 1e-9 * s.tension);
+  for (const Stresses& o : {minus, half}) {
+    EXPECT_EQ(o.compression, s.compression);
+    EXPECT_EQ(o.shear, s.shear);
+  }
+  EXPECT_EQ(stresses(k, F, 1.0).tension, s.tension);  // c = 1 is Eq. 11 bit for bit
 }
 
 TEST(EbpmFrame, CarryIsARotationAndRigidRotationGivesNoLoad) {

@@ -26,7 +26,7 @@ struct Case {
 /// n bonds, each between its own two spheres, with jittered geometry, a loaded history (a few
 /// scalar steps) and random velocities; every 7th bond spins fast enough for the scalar path and
 /// every 11th is broken.
-Case make_case(std::size_t n, std::uint64_t seed, double dt) {
+Case make_case(std::size_t n, std::uint64_t seed, double dt, double tension_bending) {
   const Scene scene = test::paper_scene();
   Rng rng(seed);
   Vec3Array x;
@@ -45,6 +45,7 @@ Case make_case(std::size_t n, std::uint64_t seed, double dt) {
   const Assembly a = test::make_assembly(x, r, pairs);
   Case c;
   c.state = make_bond_state(make_bonds(a, scene.bond, seed, a.position));
+  c.state.tension_bending = tension_bending;
   c.x = a.position;
   c.v.resize(x.size());
   c.w.resize(x.size());
@@ -72,10 +73,13 @@ Case make_case(std::size_t n, std::uint64_t seed, double dt) {
 }
 }  // namespace
 
-TEST(BondKernel, LanesEqualTheScalarEbpmFunctionsBitForBit) {
+// For each tensile-stress convention of bond.tensile_stress (c = 1, −1, ½ in σ_T).
+class BondKernelConvention : public ::testing::TestWithParam<double> {};
+
+TEST_P(BondKernelConvention, LanesEqualTheScalarEbpmFunctionsBitForBit) {
   const double dt = 6e-8;
   const std::size_t n = 1000;  // several blocks, and a remainder
-  Case lanes = make_case(n, 3, dt), scalar = make_case(n, 3, dt);
+  Case lanes = make_case(n, 3, dt, GetParam()), scalar = make_case(n, 3, dt, GetParam());
   advance_bonds(lanes.state, 0, n, lanes.x, lanes.v, lanes.w, dt);
   int flagged = 0, broke = 0;
   for (std::size_t k = 0; k < n; ++k) {
@@ -106,6 +110,8 @@ TEST(BondKernel, LanesEqualTheScalarEbpmFunctionsBitForBit) {
     }
   }
   EXPECT_EQ(compared, static_cast<int>(25 * n));
-  std::cout << "bond kernel: " << flagged << " bonds on the scalar path, " << broke << " broke, all " << n
-            << " bit-identical\n";
+  std::cout << "bond kernel, c = " << GetParam() << ": " << flagged << " bonds on the scalar path, " << broke
+            << " broke, all " << n << " bit-identical\n";
 }
+
+INSTANTIATE_TEST_SUITE_P(TensileStress, BondKernelConvention, ::testing::Values(1.0, -1.0, 0.5));

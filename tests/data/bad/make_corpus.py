@@ -44,6 +44,12 @@ subprocess.run(["/usr/bin/python3", os.path.join(SRC, "tests/data/analysis/make_
 run(f"{BIN}/label-fragments", "impact.h5", "-o", "fragments.h5")
 run(f"{BIN}/fit-ellipsoid", "impact.h5", "fragments.h5", "-o", "sizes.h5")
 run(f"{BIN}/size-distribution", "impact.h5", "fragments.h5", "sizes.h5", "-o", "psd.json")
+UCS_TINY = os.path.join(SRC, "data", "scenes", "ucs-tiny.json")
+run(f"{BIN}/pack", UCS_TINY, "-o", "ucs_packing.h5")
+run(f"{BIN}/bond", UCS_TINY, "ucs_packing.h5", "-o", "ucs_assembly.h5")
+run(f"{BIN}/simulate", UCS_TINY, "ucs_assembly.h5", "--threads", "1", "--snapshots", "0", "-o", "test.h5")
+os.remove(os.path.join(GOOD, "ucs_packing.h5"))
+os.remove(os.path.join(GOOD, "ucs_assembly.h5"))
 for f in os.listdir(GOOD):
     if f.endswith((".vtu", ".pvd")):
         os.remove(os.path.join(GOOD, f))
@@ -67,12 +73,13 @@ COMMANDS = {
     "fragments": ("fit-ellipsoid", "@GOOD/impact.h5@ @CASE@ -o @OUT@"),
     "fragments-psd": ("size-distribution", "@GOOD/impact.h5@ @CASE@ @GOOD/sizes.h5@ -o @OUT@"),
     "sizes": ("size-distribution", "@GOOD/impact.h5@ @GOOD/fragments.h5@ @CASE@ -o @OUT@"),
+    "test": ("measure-strength", "@CASE@ -o @OUT@"),
     "psd": ("fit-master-curve", "@GOOD/sweep/psd_v10_a90.json@ @CASE@ @GOOD/sweep/psd_v40_a90.json@ "
                                 "@GOOD/sweep/psd_v60_a90.json@ @GOOD/sweep/psd_v30_a45.json@ -o @OUT@"),
 }
 GOOD_OF = {"scene": TINY, "packing": "packing.h5", "assembly": "assembly.h5", "impact": "impact.h5",
            "impact-fit": "impact.h5", "fragments": "fragments.h5", "fragments-psd": "fragments.h5",
-           "sizes": "sizes.h5", "psd": "sweep/psd_v20_a90.json"}
+           "sizes": "sizes.h5", "test": "test.h5", "psd": "sweep/psd_v20_a90.json"}
 
 
 def good(position):
@@ -236,6 +243,15 @@ hdf5_reader("sizes", "fragments.h5", "is a fragments.h5 (written by label-fragme
     ("/sizes/semi_axes", 0, NAN, "dataset /sizes/semi_axes: row 0: must be finite, got (nan,")],
     [("/sizes/D2", "dataset /sizes/D2: has 0 entries but")],
     more=[("sizes_l0_nan", "attribute l0: must be > 0, got nan", copy_then("sizes", attr("l0", np.nan)))])
+
+# test.h5 (a platen test of the ucs-tiny scene), read by measure-strength.
+hdf5_reader("test", "impact.h5", "dataset /loading/time: missing (written by simulate for a loading scene)", [
+    ("/loading/force_top", 5, NAN, "/loading/force_top: must be finite, got nan at index 5"),
+    ("/loading/force_bottom", 0, INF, "/loading/force_bottom: must be finite, got inf at index 0"),
+    ("/loading/time", 3, NAN, "/loading/time: must be finite, got nan at index 3"),
+    ("/loading/displacement", 7, NAN, "/loading/displacement: must be finite, got nan at index 7")],
+    [("/loading/time", "/loading/time: needs at least 2 samples, has 0"),
+     ("/loading/force_top", "/loading/force_top: must have 1157 entries (as /loading/time), has 0")])
 
 # psd.json, read by fit-master-curve (the second of five files).
 def psd_edit(fn):

@@ -7,6 +7,16 @@
 #include "core/errors.hpp"
 
 namespace dembreak {
+namespace {
+/// m / m0 for a sum m of fragment masses: the fragments partition the particles, so m ≤ m0 up to
+/// rounding (m and m0 are summed in different orders, and all debris gives m = m0 ± a few ulp).
+/// An excess within 1e-12 is that rounding and gives 1; a larger one is returned as it is, for
+/// the readers' range checks to report.
+double mass_fraction(double m, double m0) {
+  const double f = m / m0;
+  return f > 1 && f <= 1 + 1e-12 ? 1.0 : f;
+}
+}  // namespace
 
 std::vector<SizePoint> cumulative_undersize(std::span<const double> size_ratio, std::span<const double> mass,
                                             double initial_mass) {
@@ -23,7 +33,7 @@ std::vector<SizePoint> cumulative_undersize(std::span<const double> size_ratio, 
     const double x = size_ratio[order[k]];
     // Fragments of equal size make one step of the curve.
     if (k + 1 < order.size() && size_ratio[order[k + 1]] == x) continue;
-    out.push_back({x, sum / initial_mass});
+    out.push_back({x, mass_fraction(sum, initial_mass)});
   }
   return out;
 }
@@ -33,7 +43,7 @@ double breakage_ratio(std::span<const double> size_ratio, std::span<const double
   double debris = 0;
   for (std::size_t k = 0; k < size_ratio.size(); ++k)
     if (size_ratio[k] < cut) debris += mass[k];
-  return debris / initial_mass;
+  return mass_fraction(debris, initial_mass);
 }
 
 }  // namespace dembreak

@@ -7,11 +7,7 @@
 # S_C/S_T; stronger bonds broke less (B_r falls as S_T rises over the trials); a rerun reuses every
 # trial (no simulate run: same search.json); bad input exits 2 and writes nothing.
 set -eu
-BIN=$1
-SRC=$2
-PY=/usr/bin/python3
-WORK=$(mktemp -d)
-trap 'rm -rf "$WORK"' EXIT
+source "$(dirname "$0")/../tools/lib.sh"  # BIN, SRC, PY, WORK (removed on exit)
 cd "$SRC"
 SCENE=data/scenes/tiny.json
 "$BIN/pack" $SCENE -o "$WORK/packing.h5" >/dev/null

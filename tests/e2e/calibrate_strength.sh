@@ -8,11 +8,7 @@
 # every trial is in search.json and report.md; a rerun reuses every trial, and one whose run.json
 # is gone (an interrupted trial) is run again and gives the same strength (runs are deterministic).
 set -eu
-BIN=$1
-SRC=$2
-PY=/usr/bin/python3
-WORK=$(mktemp -d)
-trap 'rm -rf "$WORK"' EXIT
+source "$(dirname "$0")/../tools/lib.sh"  # BIN, SRC, PY, WORK (removed on exit)
 cd "$SRC"
 CAL=$WORK/cal
 mkdir -p "$CAL/seed1"

@@ -245,13 +245,12 @@ hdf5_reader("sizes", "fragments.h5", "is a fragments.h5 (written by label-fragme
     more=[("sizes_l0_nan", "attribute l0: must be > 0, got nan", copy_then("sizes", attr("l0", np.nan)))])
 
 # test.h5 (a platen test of the ucs-tiny scene), read by measure-strength.
-hdf5_reader("test", "impact.h5", "dataset /loading/time: missing (written by simulate for a loading scene)", [
-    ("/loading/force_top", 5, NAN, "/loading/force_top: must be finite, got nan at index 5"),
-    ("/loading/force_bottom", 0, INF, "/loading/force_bottom: must be finite, got inf at index 0"),
-    ("/loading/time", 3, NAN, "/loading/time: must be finite, got nan at index 3"),
-    ("/loading/displacement", 7, NAN, "/loading/displacement: must be finite, got nan at index 7")],
-    [("/loading/time", "/loading/time: needs at least 2 samples, has 0"),
-     ("/loading/force_top", "/loading/force_top: must have 1157 entries (as /loading/time), has 0")])
+LOADING_BAD = [("force_top", 5, NAN), ("force_bottom", 0, INF), ("time", 3, NAN), ("displacement", 7, NAN)]
+hdf5_reader("test", "impact.h5", "dataset /loading/time: missing (written by simulate for a loading scene)",
+            [(f"/loading/{name}", i, value, f"/loading/{name}: must be finite, got {value} at index {i}")
+             for name, i, value in LOADING_BAD],
+            [("/loading/time", "/loading/time: needs at least 2 samples, has 0"),
+             ("/loading/force_top", "/loading/force_top: must have 1157 entries (as /loading/time), has 0")])
 
 # psd.json, read by fit-master-curve (the second of five files).
 def psd_edit(fn):

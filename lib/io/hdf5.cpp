@@ -190,6 +190,7 @@ std::optional<std::string> H5Reader::attr_string(const std::string& name) const 
   Handle a{H5Aopen(file_, name.c_str(), H5P_DEFAULT), H5Aclose};
   Handle type{H5Aget_type(a.id), H5Tclose};
   if (H5Tget_class(type.id) != H5T_STRING) throw InputError(path_ + ": attribute " + name + ": must be a string");
+  require_single_value(a.id, name);
   if (H5Tis_variable_str(type.id) > 0) {
     Handle mem{H5Tcopy(H5T_C_S1), H5Tclose};
     H5Tset_size(mem.id, H5T_VARIABLE);
@@ -212,9 +213,19 @@ std::optional<std::string> H5Reader::attr_string(const std::string& name) const 
   return s;
 }
 
+void H5Reader::require_single_value(hid_t attribute, const std::string& name) const {
+  // H5Aread writes every element of the attribute: one number needs a dataspace of one point.
+  Handle space{H5Aget_space(attribute), H5Sclose};
+  const hssize_t n = space.id >= 0 ? H5Sget_simple_extent_npoints(space.id) : -1;
+  if (n != 1)
+    throw InputError(path_ + ": attribute " + name + ": must be a single value, has " +
+                     (n < 0 ? std::string("an unreadable shape") : std::to_string(n) + " elements"));
+}
+
 std::optional<double> H5Reader::attr_f64(const std::string& name) const {
   if (H5Aexists(file_, name.c_str()) <= 0) return std::nullopt;
   Handle a{H5Aopen(file_, name.c_str(), H5P_DEFAULT), H5Aclose};
+  require_single_value(a.id, name);
   double x = 0;
   if (H5Aread(a.id, H5T_NATIVE_DOUBLE, &x) < 0) throw InputError(path_ + ": attribute " + name + ": must be a number");
   return x;
@@ -223,6 +234,7 @@ std::optional<double> H5Reader::attr_f64(const std::string& name) const {
 std::optional<std::int64_t> H5Reader::attr_int(const std::string& name) const {
   if (H5Aexists(file_, name.c_str()) <= 0) return std::nullopt;
   Handle a{H5Aopen(file_, name.c_str(), H5P_DEFAULT), H5Aclose};
+  require_single_value(a.id, name);
   std::int64_t x = 0;
   if (H5Aread(a.id, H5T_NATIVE_INT64, &x) < 0) throw InputError(path_ + ": attribute " + name + ": must be an integer");
   return x;

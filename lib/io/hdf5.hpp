@@ -53,6 +53,7 @@ class H5Reader {
  private:
   hid_t open_dataset(const std::string& dataset) const;
   void check_extent(hid_t d, const std::string& dataset, const std::vector<hsize_t>& dims) const;
+  void require_single_value(hid_t attribute, const std::string& name) const;
   std::string path_;
   hid_t file_ = -1;
 };

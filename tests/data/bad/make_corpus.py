@@ -205,6 +205,10 @@ hdf5_reader("packing", "sizes.h5", "is a sizes.h5 (written by fit-ellipsoid), no
     ("/particles/mass", 2, NAN, "/particles/mass: must be finite and > 0, got nan at index 2")],
     [("/particles/position", "/particles/position: holds no particles")])
 
+# An attribute that must be one value, given as an array (H5Aread would write past the value).
+add("packing_format_version_array", "packing", "attribute format_version: must be a single value, has 4 elements",
+    copy_then("packing", attr("format_version", np.array([1, 1, 1, 1], dtype=np.int64))))
+
 # assembly.h5, read by simulate.
 hdf5_reader("assembly", "fragments.h5",
             "is a fragments.h5 (written by label-fragments), not an assembly.h5 from bond (or a packing.h5 from pack)", [
@@ -251,6 +255,10 @@ hdf5_reader("test", "impact.h5", "dataset /loading/time: missing (written by sim
              for name, i, value in LOADING_BAD],
             [("/loading/time", "/loading/time: needs at least 2 samples, has 0"),
              ("/loading/force_top", "/loading/force_top: must have 1157 entries (as /loading/time), has 0")])
+add("test_platen_speed_array", "test", "attribute platen_speed: must be a single value, has 50 elements",
+    copy_then("test", attr("platen_speed", np.full(50, 0.025))))
+add("test_stop_reason_array", "test", "attribute stop_reason: must be a single value, has 2 elements",
+    copy_then("test", attr("stop_reason", np.array([b"force_drop", b"x" * 100]))))
 
 # psd.json, read by fit-master-curve (the second of five files).
 def psd_edit(fn):

@@ -142,13 +142,18 @@ StageFit fit_normal_impacts(std::span<const ImpactCase> normal, double size, dou
   std::vector<double> energies;  // ½v² of the normal cases, sorted, distinct
   double w_start = std::numeric_limits<double>::infinity();
   std::size_t broken = 0, partial = 0;
+  std::vector<double> partial_energies;  // of the normal impacts with 0 < P < 1
   for (const auto& c : normal) {
     const double w = 0.5 * c.velocity * c.velocity;
     energies.push_back(w);
     if (c.breakage_ratio > 0) {
       ++broken;
       w_start = std::min(w_start, w);
-      if (c.breakage_ratio < 1) ++partial;
+      if (c.breakage_ratio < 1) {
+        ++partial;
+        if (std::find(partial_energies.begin(), partial_energies.end(), w) == partial_energies.end())
+          partial_energies.push_back(w);
+      }
     }
   }
   if (broken < 2)
@@ -159,6 +164,12 @@ StageFit fit_normal_impacts(std::span<const ImpactCase> normal, double size, dou
     throw InputError("every normal-impact case with breakage has breakage_ratio 1 (" + file_list(normal) +
                      "): Eq. 26 saturates and f_Mat is not determined; add normal impacts between the threshold "
                      "and full breakage");
+  // P = 1 only bounds Eq. 26 (f_Mat x k (W − W_min) large enough), and P = 0 bounds W_min: the two
+  // parameters need two energies with 0 < P < 1, else the least squares drifts to f_Mat → ∞.
+  if (partial_energies.size() < 2)
+    throw InputError("normal-impact cases with 0 < breakage_ratio < 1 at only one speed (" + file_list(normal) +
+                     "): f_Mat and W_min need two speeds between the threshold and full breakage (a breakage "
+                     "ratio of 1 or 0 only bounds them); add normal impacts there");
   if (normal.size() < 3)
     throw InputError("only " + std::to_string(normal.size()) + " normal-impact cases (" + file_list(normal) +
                      "): fitting f_Mat and W_min with standard errors needs at least 3");

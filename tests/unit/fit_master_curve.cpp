@@ -181,6 +181,16 @@ TEST(FitMasterCurve, RefusesDataThatCannotDetermineTheCurve) {
     if (is_normal_impact(c) && c.breakage_ratio > 0) c.breakage_ratio = 1;
   EXPECT_NE(input_error(cases).find("breakage_ratio 1"), std::string::npos) << input_error(cases);
 
+  // Only one normal speed with 0 < P < 1, the others at 1 exactly (all debris): two parameters,
+  // one equation. (The tiny body did this at 10, 20 and 40 m/s; the fit drifted unconverged.)
+  cases = sweep();
+  double slowest_partial = 1e9;
+  for (const auto& c : cases)
+    if (is_normal_impact(c) && c.breakage_ratio > 0 && c.breakage_ratio < 1) slowest_partial = std::min(slowest_partial, c.velocity);
+  for (auto& c : cases)
+    if (is_normal_impact(c) && c.velocity > slowest_partial) c.breakage_ratio = 1;
+  EXPECT_NE(input_error(cases).find("0 < breakage_ratio < 1 at only one speed"), std::string::npos) << input_error(cases);
+
   cases = select(sweep(), true);
   EXPECT_NE(input_error(cases).find("fix psi instead of fitting it"), std::string::npos) << input_error(cases);
   MasterCurveOptions fixed;

@@ -2,7 +2,7 @@
 # The sweep on a real single-node SLURM cluster (docs/cluster.md), against a local run.
 # Starts munged, slurmctld and slurmd from Debian's slurm-wlm and munge with a configuration
 # written here (a temporary folder, localhost only, free ports), then runs the tiny scene's sweep
-# with two seeds (7, the scene's own, and 8: 2 bodies × 6 cases) three ways:
+# at 10, 20 and 40 m/s with two seeds (7, the scene's own, and 8: 2 bodies × 6 cases) three ways:
 #   local:  make -f Makefile.workflow -j2
 #   array:  make -f Makefile.workflow slurm SLURM_WAIT=1 (job arrays + afterok analysis job)
 #   srun:   make -f Makefile.workflow -j2 LAUNCH="srun -n1 -c1 --quiet"
@@ -90,7 +90,10 @@ done
 sinfo -h -o %t | grep -qx idle || { echo "FAIL: the node never became idle"; sinfo; tail "$C/slurmctld.log"; exit 1; }
 echo "slurm: cluster up in $(($(date +%s) - start)) s ($host, $(nproc) CPUs, ${mem} MB)"
 
-cp "$SRC/data/scenes/tiny.json" "$WORK/tiny.json"
+# The tiny scene at 10, 20 and 40 m/s: at its own 20–60 m/s every normal impact turns to debris
+# (B_r exactly 1), which leaves Eq. 26's f_Mat and W_min undetermined and the fit unconverged.
+$PY -c "import json, sys; s = json.load(open(sys.argv[1])); s['impact']['velocities'] = [10, 20, 40]
+json.dump(s, open(sys.argv[2], 'w'), indent=1)" "$SRC/data/scenes/tiny.json" "$WORK/tiny.json"
 dag() { make --no-print-directory -C "$SRC" -f Makefile.workflow SCENE=tiny SCENE_FILE="$WORK/tiny.json" BIN="$BIN" \
   SEEDS="7 8" "$@"; }
 

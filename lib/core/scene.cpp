@@ -240,6 +240,9 @@ void apply_override(json& j, const std::string& key_value) {
   } catch (const json::parse_error&) {
     value = text;  // a bare word is a string: --set analysis.ellipsoid_method=surface
   }
+  if (!j.is_object())  // a scene file whose top level is not an object: nothing to override in it
+    throw InputError("override " + key_value + ": the scene is not a JSON object (its top level is " +
+                     std::string(j.type_name()) + ")");
   json* node = &j;
   std::stringstream ss(key);
   std::string part, walked;

@@ -22,25 +22,11 @@ import argparse
 import json
 import math
 import os
-import resource
-import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from calibrate_strength import SearchStopped, search  # noqa: E402
-
-
-def write_json_atomic(path, data):
-    tmp = f"{path}.tmp.{os.getpid()}"
-    with open(tmp, "w") as f:
-        json.dump(data, f, indent=1)
-        f.write("\n")
-    os.replace(tmp, path)
-
-
-def child_cpu():
-    r = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return r.ru_utime + r.ru_stime
+from script_io import error_line, run_measured, write_json_atomic  # noqa: E402
 
 
 def fail_input(message):
@@ -102,7 +88,7 @@ def main(argv):
                 return old["result"]
         sets = [f"bond.tensile_strength={s_t!r}", f"bond.shear_strength={s_t!r}",
                 f"bond.compressive_strength={s_t * ratio!r}"] + a.sets
-        cpu0 = child_cpu()
+        cpu = 0.0
         f = lambda name: os.path.join(d, name)  # noqa: E731
         steps = [[os.path.join(a.bin, "simulate"), a.scene, a.assembly, "--velocity", repr(a.velocity), "--angle",
                   repr(a.angle), "--threads", "1", "--snapshots", "0", "-o", f("impact.h5")]
@@ -112,16 +98,16 @@ def main(argv):
                  [os.path.join(a.bin, "size-distribution"), f("impact.h5"), f("fragments.h5"), f("sizes.h5"),
                   "-o", f("psd.json")]]
         for cmd in steps:
-            p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+            p, _, step_cpu = run_measured(cmd)
+            cpu += step_cpu
             if p.returncode != 0:
-                raise SearchStopped(f"{os.path.basename(cmd[0])} failed (exit {p.returncode}): "
-                                    f"{p.stderr.strip().splitlines()[-1] if p.stderr.strip() else ''}")
+                raise SearchStopped(f"{os.path.basename(cmd[0])} failed (exit {p.returncode}): {error_line(p.stderr)}")
         psd = json.load(open(f("psd.json")))
         b_r = psd["breakage_ratio"]
         if not (b_r > 0):
             raise SearchStopped(f"breakage ratio {b_r}: the response 1/B_r is unbounded")
         result = {"mean": 1 / b_r, "breakage_ratio": b_r, "damage_ratio": psd["damage_ratio"],
-                  "compressive_strength": s_t * ratio, "shear_strength": s_t, "cpu_seconds": child_cpu() - cpu0}
+                  "compressive_strength": s_t * ratio, "shear_strength": s_t, "cpu_seconds": cpu}
         write_json_atomic(run_json, {"settings": settings, "breakage_ratio": b_r, "result": result})
         print(f"trial {k}: S_T = {s_t / 1e6:.4g} MPa: breakage ratio {b_r:.4g}, damage ratio "
               f"{psd['damage_ratio']:.4g}, {result['cpu_seconds']:.3g} CPU-s", flush=True)

@@ -40,14 +40,12 @@ import hashlib
 import json
 import math
 import os
-import resource
 import shutil
 import subprocess
 import sys
-import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from script_io import error_line, main_guard, write_atomic, write_json_atomic  # noqa: E402
+from script_io import error_line, main_guard, run_measured, write_atomic, write_json_atomic  # noqa: E402
 
 NAME = {"ucs": "UCS", "bts": "BTS"}
 LOADING = {"ucs": "uniaxial", "bts": "brazilian"}
@@ -215,20 +213,15 @@ class Trials:
         for kv in a.set:
             cmd += ["--set", kv]
         print(f"calibrate-strength: trial {k} seed {seed}: S_T = S_S = {describe(s)}, S_C = "
-              f"{describe(st['compressive_strength'])}: simulate … (progress in {d}/simulate.log)", flush=True)
+              f"{describe(st['compressive_strength'])}: simulate … (its stderr kept in {d}/simulate.log)", flush=True)
         cpu, wall, summary = 0.0, 0.0, []
         for command, log in ((cmd, "simulate.log"), ([self.measure, test_h5, "-o", strength_json], "measure-strength.log")):
-            before = resource.getrusage(resource.RUSAGE_CHILDREN)
-            start = time.monotonic()
-            with open(os.path.join(d, log), "w", encoding="utf-8") as err:
-                proc = subprocess.run(command, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=err,
-                                      text=True, check=False)
-            after = resource.getrusage(resource.RUSAGE_CHILDREN)
-            wall += time.monotonic() - start
-            cpu += (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+            proc, step_wall, step_cpu = run_measured(command)
+            write_atomic(os.path.join(d, log), proc.stderr)
+            wall += step_wall
+            cpu += step_cpu
             if proc.returncode != 0:
-                with open(os.path.join(d, log), encoding="utf-8", errors="replace") as f:
-                    why = error_line(f.read())
+                why = error_line(proc.stderr)
                 advice = (" (the energy balance grows with a test's length: try --set numerics.time_step_factor=0.05, "
                           "CAL_SEARCH_SET in the make target)" if "energy" in why else "")
                 raise SearchStopped(f"seed {seed}: {os.path.basename(command[0])} exited with {proc.returncode}: "

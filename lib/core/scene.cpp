@@ -330,7 +330,6 @@ Scene parse_scene(const json& j, const std::string& origin) {
     b.radius_multiplier = r.number("radius_multiplier", in_open_closed(0, 1));
     b.shear_form_factor = r.number("shear_form_factor", greater_than(0), 10.0 / 9.0);
     b.tensile_stress = r.choice("tensile_stress", {"eq11", "minus_bending", "half_bending"}, std::string("eq11"));
-    b.tension_bending = b.tensile_stress == "minus_bending" ? -1.0 : b.tensile_stress == "half_bending" ? 0.5 : 1.0;
     r.finish();
   }
   {

@@ -48,7 +48,10 @@ struct BondParams {
   /// bond.tensile_stress: "eq11" (σ_T = F_βx/A + r_b|M⊥|/I, the paper's Eq. 11), "minus_bending"
   /// (F_βx/A − r_b|M⊥|/I) or "half_bending" (F_βx/A + r_b|M⊥|/(2I)); docs/physics.md.
   std::string tensile_stress = "eq11";
-  double tension_bending = 1.0;          // c of σ_T = F_βx/A + c r_b|M⊥|/I for tensile_stress
+  /// c of σ_T = F_βx/A + c r_b|M⊥|/I for tensile_stress: 1, −1 or ½.
+  double tension_bending() const {
+    return tensile_stress == "minus_bending" ? -1.0 : tensile_stress == "half_bending" ? 0.5 : 1.0;
+  }
 };
 
 struct ContactParams {

@@ -39,7 +39,7 @@ BondSet make_bonds(const Assembly& a, const BondParams& bp, std::uint64_t seed, 
   s.stiffness.resize(m);
   s.strength.resize(m);
   s.frame.resize(m);
-  s.tension_bending = bp.tension_bending;
+  s.tension_bending = bp.tension_bending();
   const bool scatter = bp.strength_cov > 0;
   Rng rng(seed);
   auto draw = [&](double mean) {

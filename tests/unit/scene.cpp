@@ -31,13 +31,13 @@ TEST(Scene, PaperValuesAreTheTables) {
 }
 
 TEST(Scene, TensileStressConvention) {
-  EXPECT_EQ(load_scene(scenes + "paper.json").bond.tension_bending, 1.0);  // default: Eq. 11
+  EXPECT_EQ(load_scene(scenes + "paper.json").bond.tension_bending(), 1.0);  // default: Eq. 11
   json j = paper();
   for (const auto& [name, c] : {std::pair{"eq11", 1.0}, {"minus_bending", -1.0}, {"half_bending", 0.5}}) {
     j["bond"]["tensile_stress"] = name;
     const Scene s = parse_scene(j, "s.json");
     EXPECT_EQ(s.bond.tensile_stress, name);
-    EXPECT_EQ(s.bond.tension_bending, c) << name;
+    EXPECT_EQ(s.bond.tension_bending(), c) << name;
   }
   j["bond"]["tensile_stress"] = "taichi";
   EXPECT_NE(error_of(j).find("s.json: bond.tensile_stress: "), std::string::npos) << error_of(j);

@@ -42,8 +42,7 @@ BondState make_bond_state(const BondSet& bonds) {
   for (auto* v : {&s.area, &s.radius, &s.inertia, &s.axial, &s.torsional, &s.kb_a, &s.kb_b, &s.kb_c, &s.kb_d,
                   &s.s_tensile, &s.s_compressive, &s.s_shear, &s.fx0, &s.fx1, &s.fx2, &s.fy0, &s.fy1, &s.fy2})
     v->resize(m);
-  for (auto* v : {&s.fa0, &s.fa1, &s.fa2, &s.ma0, &s.ma1, &s.ma2, &s.mb1, &s.mb2, &s.oa_f0, &s.oa_f1, &s.oa_f2,
-                  &s.oa_m0, &s.oa_m1, &s.oa_m2, &s.ob_m0, &s.ob_m1, &s.ob_m2, &s.ratio, &s.half_work, &s.spin})
+  for (auto* v : {&s.fa0, &s.fa1, &s.fa2, &s.ma0, &s.ma1, &s.ma2, &s.mb1, &s.mb2, &s.ratio, &s.half_work, &s.spin})
     v->assign(m, 0.0);
   s.intact.assign(m, 1);
   s.alive.assign(m, 1.0);
@@ -99,7 +98,33 @@ inline void carry3(double y0, double y1, double y2, double a0, double a1, double
   o1 = n2 > 0 ? q1 : r1;
   o2 = n2 > 0 ? q2 : r2;
 }
+
+/// ebpm::end_loads on components: in the frame x̂ = n, ŷ = e, ẑ = n × e, the global force on α
+/// g = −(F0 x̂ + F1 ŷ + F2 ẑ), its moment h = −(F3 x̂ + F4 ŷ + F5 ẑ), and β's moment
+/// q = −(−F3 x̂ + F10 ŷ + F11 ẑ) (β's force is −g).
+inline void end_loads9(double F0, double F1, double F2, double F3, double F4, double F5, double F10, double F11,
+                       double n0, double n1, double n2, double e0, double e1, double e2, double (&g)[3],
+                       double (&h)[3], double (&q)[3]) {
+  const double c0 = n1 * e2 - n2 * e1, c1 = n2 * e0 - n0 * e2, c2 = n0 * e1 - n1 * e0;
+  g[0] = -((F0 * n0 + F1 * e0) + F2 * c0);
+  g[1] = -((F0 * n1 + F1 * e1) + F2 * c1);
+  g[2] = -((F0 * n2 + F1 * e2) + F2 * c2);
+  h[0] = -((F3 * n0 + F4 * e0) + F5 * c0);
+  h[1] = -((F3 * n1 + F4 * e1) + F5 * c1);
+  h[2] = -((F3 * n2 + F4 * e2) + F5 * c2);
+  q[0] = -((-F3 * n0 + F10 * e0) + F11 * c0);
+  q[1] = -((-F3 * n1 + F10 * e1) + F11 * c1);
+  q[2] = -((-F3 * n2 + F10 * e2) + F11 * c2);
+}
 }  // namespace
+
+BondEndLoads bond_end_loads(const BondState& s, std::size_t k) {
+  BondEndLoads L{};
+  if (s.alive[k] == 0.0) return L;
+  end_loads9(s.fa0[k], s.fa1[k], s.fa2[k], s.ma0[k], s.ma1[k], s.ma2[k], s.mb1[k], s.mb2[k], s.fx0[k], s.fx1[k],
+             s.fx2[k], s.fy0[k], s.fy1[k], s.fy2[k], L.f, L.ma, L.mb);
+  return L;
+}
 
 // One bond per lane; every store is a select, so the loops have no branch. See the header for why
 // the result equals advance_bond_scalar bit for bit. A block of bonds goes through four loops:
@@ -117,12 +142,14 @@ struct Scratch {
   double m0[kBlock], m1[kBlock], m2[kBlock];  // the mid-step axis
   double y0[kBlock], y1[kBlock], y2[kBlock];  // ŷ at mid-step
   double u[12][kBlock];                       // Δu in the mid-step frame
+  double o[9][kBlock];                        // the global end loads: force on α, moments on α, β
+  double loads[kBlock];                       // 1: the bond applies them (live, not breaking)
 };
 }  // namespace
 
 __attribute__((target_clones("avx512f", "avx2", "default"))) void advance_bonds(
     BondState& s, std::size_t begin, std::size_t end, const Vec3Array& x, const Vec3Array& v, const Vec3Array& w,
-    double dt) {
+    double dt, const BondLoadSums& out) {
   const double* __restrict X = x.data()->data();
   const double* __restrict V = v.data()->data();
   const double* __restrict W = w.data()->data();
@@ -139,9 +166,9 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void advance_bonds(
   double *__restrict FA0 = s.fa0.data(), *__restrict FA1 = s.fa1.data(), *__restrict FA2 = s.fa2.data(),
          *__restrict MA0 = s.ma0.data(), *__restrict MA1 = s.ma1.data(), *__restrict MA2 = s.ma2.data(),
          *__restrict MB1 = s.mb1.data(), *__restrict MB2 = s.mb2.data();
-  double *__restrict of0 = s.oa_f0.data(), *__restrict of1 = s.oa_f1.data(), *__restrict of2 = s.oa_f2.data(),
-         *__restrict om0 = s.oa_m0.data(), *__restrict om1 = s.oa_m1.data(), *__restrict om2 = s.oa_m2.data(),
-         *__restrict on0 = s.ob_m0.data(), *__restrict on1 = s.ob_m1.data(), *__restrict on2 = s.ob_m2.data();
+  double* __restrict SF = out.force;
+  double* __restrict ST = out.torque;
+  const std::uint8_t* __restrict direct = out.direct;
   double* __restrict ratio = s.ratio.data();
   double* __restrict half_work = s.half_work.data();
   const double* __restrict alive = s.alive.data();
@@ -298,34 +325,63 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void advance_bonds(
       worst = worst < rc ? rc : worst;
       worst = worst < rs ? rs : worst;
       const bool loads = adv & !(worst >= 1);
-      const double n0 = fx0[k], n1 = fx1[k], n2 = fx2[k], e0 = fy0[k], e1 = fy1[k], e2 = fy2[k];
-      const double c0 = n1 * e2 - n2 * e1, c1 = n2 * e0 - n0 * e2, c2 = n0 * e1 - n1 * e0;
-      const double g0 = -((F0 * n0 + F1 * e0) + F2 * c0), g1 = -((F0 * n1 + F1 * e1) + F2 * c1),
-                   g2 = -((F0 * n2 + F1 * e2) + F2 * c2);
-      const double h0 = -((F3 * n0 + F4 * e0) + F5 * c0), h1 = -((F3 * n1 + F4 * e1) + F5 * c1),
-                   h2 = -((F3 * n2 + F4 * e2) + F5 * c2);
-      const double q0 = -((-F3 * n0 + F10 * e0) + F11 * c0), q1 = -((-F3 * n1 + F10 * e1) + F11 * c1),
-                   q2 = -((-F3 * n2 + F10 * e2) + F11 * c2);
+      double G[3], H[3], Q[3];
+      end_loads9(F0, F1, F2, F3, F4, F5, F10, F11, fx0[k], fx1[k], fx2[k], fy0[k], fy1[k], fy2[k], G, H, Q);
       const double ora = ratio[k];
-      const double og0 = of0[k], og1 = of1[k], og2 = of2[k], oh0 = om0[k], oh1 = om1[k], oh2 = om2[k],
-                   oq0 = on0[k], oq1 = on1[k], oq2 = on2[k];
       ratio[k] = adv ? worst : flagged ? std::numeric_limits<double>::infinity() : ora;
-      of0[k] = loads ? g0 : flagged ? og0 : 0.0;
-      of1[k] = loads ? g1 : flagged ? og1 : 0.0;
-      of2[k] = loads ? g2 : flagged ? og2 : 0.0;
-      om0[k] = loads ? h0 : flagged ? oh0 : 0.0;
-      om1[k] = loads ? h1 : flagged ? oh1 : 0.0;
-      om2[k] = loads ? h2 : flagged ? oh2 : 0.0;
-      on0[k] = loads ? q0 : flagged ? oq0 : 0.0;
-      on1[k] = loads ? q1 : flagged ? oq1 : 0.0;
-      on2[k] = loads ? q2 : flagged ? oq2 : 0.0;
+      g.o[0][l] = loads ? G[0] : 0.0;
+      g.o[1][l] = loads ? G[1] : 0.0;
+      g.o[2][l] = loads ? G[2] : 0.0;
+      g.o[3][l] = loads ? H[0] : 0.0;
+      g.o[4][l] = loads ? H[1] : 0.0;
+      g.o[5][l] = loads ? H[2] : 0.0;
+      g.o[6][l] = loads ? Q[0] : 0.0;
+      g.o[7][l] = loads ? Q[1] : 0.0;
+      g.o[8][l] = loads ? Q[2] : 0.0;
+      g.loads[l] = loads ? 1.0 : 0.0;
+    }
+
+    // The scatter, serial in bond order: each end load added to its particle's sums (or deferred
+    // to the caller when an earlier range owns that particle), and the bonds the break scan needs.
+    // A bond that applies no load adds nothing (a sum that starts at +0 is never −0, so adding +0
+    // would not change it).
+    for (std::size_t l = 0; l < count; ++l) {
+      const std::size_t k = block + l;
+      if (alive[k] != 0.0 && ratio[k] >= 1) out.candidates->push_back(static_cast<std::uint32_t>(k));
+      if (g.loads[l] == 0.0) continue;
+      const std::uint32_t pa = ia[k], pb = ib[k];
+      const double o0 = g.o[0][l], o1 = g.o[1][l], o2 = g.o[2][l];
+      if (direct[k] & 1) {
+        double* F = SF + 3 * static_cast<std::size_t>(pa);
+        double* T = ST + 3 * static_cast<std::size_t>(pa);
+        F[0] += o0;
+        F[1] += o1;
+        F[2] += o2;
+        T[0] += g.o[3][l];
+        T[1] += g.o[4][l];
+        T[2] += g.o[5][l];
+      } else {
+        out.deferred->push_back({pa, {o0, o1, o2}, {g.o[3][l], g.o[4][l], g.o[5][l]}});
+      }
+      if (direct[k] & 2) {
+        double* F = SF + 3 * static_cast<std::size_t>(pb);
+        double* T = ST + 3 * static_cast<std::size_t>(pb);
+        F[0] -= o0;
+        F[1] -= o1;
+        F[2] -= o2;
+        T[0] += g.o[6][l];
+        T[1] += g.o[7][l];
+        T[2] += g.o[8][l];
+      } else {
+        out.deferred->push_back({pb, {-o0, -o1, -o2}, {g.o[6][l], g.o[7][l], g.o[8][l]}});
+      }
     }
   }
 }
 
-void advance_bond_scalar(BondState& s, std::size_t k, const Vec3Array& x, const Vec3Array& v, const Vec3Array& w,
-                         double dt) {
-  if (!s.alive[k]) return;
+ebpm::EndLoads advance_bond_scalar(BondState& s, std::size_t k, const Vec3Array& x, const Vec3Array& v,
+                                   const Vec3Array& w, double dt) {
+  if (!s.alive[k]) return {Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
   const std::uint32_t i = s.a[k], j = s.b[k];
   ebpm::Frame frame = s.frame(k);
   Dof12 F = s.load(k);
@@ -340,17 +396,8 @@ void advance_bond_scalar(BondState& s, std::size_t k, const Vec3Array& x, const 
   for (std::size_t q = 0; q < 12; ++q) hw += F[q] * du[q];
   s.half_work[k] = hw;
   // A broken bond holds no load.
-  const ebpm::EndLoads loads = mode == FailureMode::intact ? ebpm::end_loads(frame, F)
-                                                                    : ebpm::EndLoads{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
-  s.oa_f0[k] = loads.force_a[0];
-  s.oa_f1[k] = loads.force_a[1];
-  s.oa_f2[k] = loads.force_a[2];
-  s.oa_m0[k] = loads.moment_a[0];
-  s.oa_m1[k] = loads.moment_a[1];
-  s.oa_m2[k] = loads.moment_a[2];
-  s.ob_m0[k] = loads.moment_b[0];
-  s.ob_m1[k] = loads.moment_b[1];
-  s.ob_m2[k] = loads.moment_b[2];
+  if (mode != FailureMode::intact) return {Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+  return ebpm::end_loads(frame, F);
 }
 
 }  // namespace dembreak

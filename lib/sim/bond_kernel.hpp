@@ -10,6 +10,10 @@
 // ≥ 1e-2 rad (cos and sin instead of their series: never in an impact, but in the extreme tests)
 // is flagged and redone by the scalar reference path; and the breaks are booked serially in bond
 // order by the engine.
+//
+// The end loads never go to memory per bond: each block adds them to per-particle sums
+// (BondLoadSums) right after computing them, in bond order, which is the order the engine's
+// gather has always summed a particle's bonds in; so the sums are bitwise those of a gather.
 #include <cstdint>
 #include <vector>
 
@@ -36,8 +40,6 @@ struct BondState {
   // The end loads F = K u in local components. F_β (force) = −F_α and M_βx = −M_αx exactly, so
   // only these eight are stored.
   std::vector<double> fa0, fa1, fa2, ma0, ma1, ma2, mb1, mb2;
-  // Global loads this step: on α the force oa_f and moment oa_m, on β −oa_f and ob_m.
-  std::vector<double> oa_f0, oa_f1, oa_f2, oa_m0, oa_m1, oa_m2, ob_m0, ob_m1, ob_m2;
   std::vector<double> ratio;      // stress / strength, the largest of Eqs 9–13
   std::vector<double> half_work;  // Σ F·Δu of the step (for the energy of a breaking bond)
   std::vector<double> spin;       // the step's half spin about the axis: ≥ kLaneSpinLimit → scalar path
@@ -61,18 +63,48 @@ struct BondState {
 
 BondState make_bond_state(const BondSet& bonds);
 
+/// The global end loads of bond k now (ebpm::end_loads of its frame and F; zero for a broken
+/// bond): on α the force f and moment ma, on β −f and mb. The same operations as the lanes'.
+struct BondEndLoads {
+  double f[3], ma[3], mb[3];
+};
+BondEndLoads bond_end_loads(const BondState& s, std::size_t k);
+
+/// One particle end's load that a range of bonds could not add to the sums itself (the particle's
+/// first bond lies in an earlier range, which adds to it at the same time): added by the caller
+/// after all ranges, in range order. The sign of the end is applied (β gets −f).
+struct DeferredLoad {
+  std::uint32_t particle;
+  double f[3], t[3];
+};
+
+/// What advance_bonds writes besides the bond state, for the bonds [begin, end) of one range.
+struct BondLoadSums {
+  double* force = nullptr;   // per particle, 3 components: Σ of its bonds' end forces, bond order
+  double* torque = nullptr;  // the same for the moments
+  /// Per bond: bit 0 set when α's end is added to force/torque here, bit 1 for β's; an end
+  /// without its bit goes to `deferred`. All set (0b11) when one range holds every bond.
+  const std::uint8_t* direct = nullptr;
+  std::vector<DeferredLoad>* deferred = nullptr;  // appended, in bond order
+  /// Appended, in bond order: the live bonds whose ratio is ≥ 1 after the step (breaking, or
+  /// left to the scalar path with ratio +inf), which the engine's break scan books.
+  std::vector<std::uint32_t>* candidates = nullptr;
+};
+
 /// Advances bonds [begin, end) over one step of length dt (Eqs 4–13): increments from the
 /// half-step velocities, the frame carried, F += K Δu, the failure check on F(t+Δt), and the global
-/// end loads. A bond advanced here has its new state, ratio and loads; a bond whose |spin| is
-/// ≥ kLaneSpinLimit is left as it was for advance_bond_scalar. Whether a bond broke is
-/// ratio ≥ 1 (the caller books it, with ebpm::failure for the mode). Runs on the widest vector
-/// unit the CPU has.
+/// end loads, added to `out`'s sums (a breaking bond's are zero and not added). A bond advanced
+/// here has its new state and ratio; a bond whose |spin| is ≥ kLaneSpinLimit is left as it was
+/// for advance_bond_scalar, with ratio +inf and nothing added (the caller adds its loads after the
+/// scalar step). Whether a bond broke is ratio ≥ 1 (the caller books it, with ebpm::failure for
+/// the mode). Runs on the widest vector unit the CPU has.
 void advance_bonds(BondState& s, std::size_t begin, std::size_t end, const Vec3Array& x, const Vec3Array& v,
-                   const Vec3Array& w, double dt);
+                   const Vec3Array& w, double dt, const BondLoadSums& out);
 
 /// The same for one bond with the scalar EBPM functions: the reference the lanes equal bit for
-/// bit, and the path for a bond whose spin is too large for the lanes.
-void advance_bond_scalar(BondState& s, std::size_t k, const Vec3Array& x, const Vec3Array& v, const Vec3Array& w,
-                         double dt);
+/// bit, and the path for a bond whose spin is too large for the lanes. Returns its end loads
+/// (ebpm::end_loads; zero if it broke or was broken).
+ebpm::EndLoads advance_bond_scalar(BondState& s, std::size_t k, const Vec3Array& x, const Vec3Array& v,
+                                   const Vec3Array& w, double dt);
 
 }  // namespace dembreak

@@ -33,9 +33,7 @@ auto bond_datasets(State& B, Times& break_time) {
   return std::vector<std::pair<const char*, Ptr>>{
       {"frame_x0", &B.fx0}, {"frame_x1", &B.fx1}, {"frame_x2", &B.fx2}, {"frame_y0", &B.fy0}, {"frame_y1", &B.fy1},
       {"frame_y2", &B.fy2}, {"load_fa0", &B.fa0}, {"load_fa1", &B.fa1}, {"load_fa2", &B.fa2}, {"load_ma0", &B.ma0},
-      {"load_ma1", &B.ma1}, {"load_ma2", &B.ma2}, {"load_mb1", &B.mb1}, {"load_mb2", &B.mb2}, {"out_fa0", &B.oa_f0},
-      {"out_fa1", &B.oa_f1}, {"out_fa2", &B.oa_f2}, {"out_ma0", &B.oa_m0}, {"out_ma1", &B.oa_m1}, {"out_ma2", &B.oa_m2},
-      {"out_mb0", &B.ob_m0}, {"out_mb1", &B.ob_m1}, {"out_mb2", &B.ob_m2}, {"ratio", &B.ratio},
+      {"load_ma1", &B.ma1}, {"load_ma2", &B.ma2}, {"load_mb1", &B.mb1}, {"load_mb2", &B.mb2}, {"ratio", &B.ratio},
       {"half_work", &B.half_work}, {"spin", &B.spin}, {"break_time", &break_time}};
 }
 }  // namespace

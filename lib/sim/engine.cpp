@@ -132,6 +132,26 @@ Engine::Engine(const EngineConfig& config, const TimeStepBounds& bounds, Particl
   break_time_.assign(m, std::numeric_limits<double>::quiet_NaN());
   // Per-particle bond lists, in bond order: the fixed summation order of the gather.
   build_adjacency(n, bonds_.a, bonds_.b, bond_adj_start_, bond_adj_);
+  bond_force_.assign(n, Vec3::Zero());
+  bond_torque_.assign(n, Vec3::Zero());
+  bond_ranges_ = static_cast<std::ptrdiff_t>(m) >= run_.parallel_min ? static_cast<std::size_t>(std::max(1, run_.threads)) : 1;
+  deferred_.resize(bond_ranges_);
+  break_candidates_.resize(bond_ranges_);
+  bond_direct_.assign(m, 0);
+  {
+    auto range_of = [&](std::size_t b) {  // the range holding bond b
+      std::size_t r = 0;
+      while (r + 1 < bond_ranges_ && b >= bond_range_begin(r + 1)) ++r;
+      return r;
+    };
+    std::vector<std::size_t> first_range(n, 0);
+    for (std::size_t i = 0; i < n; ++i)
+      if (bond_adj_start_[i] < bond_adj_start_[i + 1]) first_range[i] = range_of(bond_adj_[bond_adj_start_[i]] >> 1);
+    for (std::size_t b = 0; b < m; ++b) {
+      const std::size_t r = range_of(b);
+      bond_direct_[b] = static_cast<std::uint8_t>((first_range[bonds_.a[b]] == r ? 1 : 0) | (first_range[bonds_.b[b]] == r ? 2 : 0));
+    }
+  }
 
   dt_ = config.time_step_factor * bounds_.critical();
   steps_planned_ = static_cast<std::int64_t>(std::ceil(run_.end_time / dt_ - 1e-9));
@@ -290,17 +310,45 @@ void Engine::rebuild_wall_lists(double t) {
 }
 
 void Engine::bond_kernel() {
-  // Chunks of bonds, each advanced lane-parallel; chunks are independent, so the split between
-  // threads does not change a result.
-  constexpr std::size_t chunk = 1024;
-  const std::size_t m = bonds_.size();
-  const auto chunks = static_cast<std::ptrdiff_t>((m + chunk - 1) / chunk);
-  const bool parallel = static_cast<std::ptrdiff_t>(m) >= run_.parallel_min;
-#pragma omp parallel for schedule(static) num_threads(run_.threads) if (parallel)
-  for (std::ptrdiff_t c = 0; c < chunks; ++c) {
-    const auto begin = static_cast<std::size_t>(c) * chunk;
-    advance_bonds(bonds_, begin, std::min(m, begin + chunk), x_, v_, w_, dt_);
+  // One contiguous range of bonds per thread, each advanced lane-parallel and adding its end
+  // loads to the particle sums; then the deferred ends, range by range (see bond_direct_).
+  const auto ranges = static_cast<std::ptrdiff_t>(bond_ranges_);
+#pragma omp parallel for schedule(static, 1) num_threads(static_cast<int>(bond_ranges_)) if (ranges > 1)
+  for (std::ptrdiff_t r = 0; r < ranges; ++r) {
+    const auto k = static_cast<std::size_t>(r);
+    deferred_[k].clear();
+    break_candidates_[k].clear();
+    BondLoadSums out;
+    out.force = bond_force_.data()->data();
+    out.torque = bond_torque_.data()->data();
+    out.direct = bond_direct_.data();
+    out.deferred = &deferred_[k];
+    out.candidates = &break_candidates_[k];
+    advance_bonds(bonds_, bond_range_begin(k), bond_range_begin(k + 1), x_, v_, w_, dt_, out);
   }
+  for (std::size_t r = 1; r < bond_ranges_; ++r)
+    for (const DeferredLoad& d : deferred_[r]) {
+      bond_force_[d.particle] += Vec3(d.f[0], d.f[1], d.f[2]);
+      bond_torque_[d.particle] += Vec3(d.t[0], d.t[1], d.t[2]);
+    }
+}
+
+void Engine::resum_bond_loads(std::uint32_t p) {
+  Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+  for (std::uint32_t e = bond_adj_start_[p]; e < bond_adj_start_[p + 1]; ++e) {
+    const std::uint32_t b = bond_adj_[e] >> 1;
+    if (bonds_.alive[b] == 0.0) continue;  // no load (adds +0: no change, see advance_bonds)
+    const BondEndLoads L = bond_end_loads(bonds_, b);
+    if (bond_adj_[e] & 1) {  // β: the force −F_α (exactly), the moment M_β
+      f -= Vec3(L.f[0], L.f[1], L.f[2]);
+      t += Vec3(L.mb[0], L.mb[1], L.mb[2]);
+    } else {
+      f += Vec3(L.f[0], L.f[1], L.f[2]);
+      t += Vec3(L.ma[0], L.ma[1], L.ma[2]);
+    }
+  }
+  bond_force_[p] = f;
+  bond_torque_[p] = t;
 }
 
 void Engine::process_breaks() {
@@ -308,11 +356,16 @@ void Engine::process_breaks() {
   // contact list, the counts and the energy bank stay deterministic.
   const double t_new = time_ + dt_;
   bool any = false;
-  for (std::size_t b = 0; b < bonds_.size(); ++b) {
-    // The lanes give a bond they left to the scalar path ratio +inf: one test finds both kinds.
-    if (!(bonds_.ratio[b] >= 1) || bonds_.alive[b] == 0.0) continue;  // intact (NaN too), or broken before
+  std::vector<std::uint32_t> resum;  // the ends of the bonds that went the scalar way
+  // The kernel's candidates, in bond order: live bonds with ratio ≥ 1; the lanes give a bond
+  // they left to the scalar path ratio +inf, so the one test finds both kinds.
+  for (const auto& candidates : break_candidates_)
+    for (const std::uint32_t b : candidates) {
     if (!(std::abs(bonds_.spin[b]) < kLaneSpinLimit)) {
       advance_bond_scalar(bonds_, b, x_, v_, w_, dt_);
+      ++scalar_bond_steps_;
+      resum.push_back(bonds_.a[b]);
+      resum.push_back(bonds_.b[b]);
       if (!(bonds_.ratio[b] >= 1)) continue;
     }
     const FailureMode mode = ebpm::failure(ebpm::stresses(bonds_.stiffness[b], bonds_.load(b), bonds_.tension_bending),
@@ -341,7 +394,10 @@ void Engine::process_breaks() {
     xi_.push_back(Vec3::Zero());
     power_prev_.push_back(0.0);
     st_prev_.push_back(overlap > 0 ? hm::tangential_stiffness(p, overlap) : 0.0);
-  }
+    }
+  // A bond on the scalar path added nothing in the kernel: its particles' sums are made again in
+  // bond order with its new loads.
+  for (const std::uint32_t p : resum) resum_bond_loads(p);
   if (any) rebuild_contact_adjacency();
 }
 
@@ -488,18 +544,10 @@ void Engine::gather_kick(bool kick, double increment_dt) {
   bool bad = false;
 #pragma omp parallel for schedule(static) num_threads(run_.threads) reduction(|| : bad) if (n >= run_.parallel_min)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
-    Vec3 f = Vec3::Zero(), t = Vec3::Zero();
-    const BondState& B = bonds_;
-    for (std::uint32_t e = bond_adj_start_[i]; e < bond_adj_start_[i + 1]; ++e) {
-      const std::uint32_t b = bond_adj_[e] >> 1;
-      if (bond_adj_[e] & 1) {  // β: the force −F_α (exactly), the moment M_β
-        f -= Vec3(B.oa_f0[b], B.oa_f1[b], B.oa_f2[b]);
-        t += Vec3(B.ob_m0[b], B.ob_m1[b], B.ob_m2[b]);
-      } else {
-        f += Vec3(B.oa_f0[b], B.oa_f1[b], B.oa_f2[b]);
-        t += Vec3(B.oa_m0[b], B.oa_m1[b], B.oa_m2[b]);
-      }
-    }
+    // The bonds first (their sum in bond order, made by the bond kernel), cleared for the next step.
+    Vec3 f = bond_force_[i], t = bond_torque_[i];
+    bond_force_[i].setZero();
+    bond_torque_[i].setZero();
     double diss = 0;
     for (std::uint32_t e = c_adj_start_[i]; e < c_adj_start_[i + 1]; ++e) {
       const std::uint32_t k = c_adj_[e] >> 1;

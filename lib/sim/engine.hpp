@@ -149,6 +149,9 @@ class Engine {
   /// |E_total − E_total(0)| / max(E_kin(0) + |work|, 1e-30 J), largest over the samples.
   double max_energy_error() const { return ledger_.max_error(); }
   std::int64_t neighbor_rebuilds() const { return rebuilds_; }
+  /// Bond-steps done by the scalar path since this Engine was built (a spin beyond the lanes'
+  /// series, kLaneSpinLimit; a diagnostic, not in a checkpoint).
+  std::int64_t scalar_bond_steps() const { return scalar_bond_steps_; }
   /// The bond's end loads F = K u in local components (Eq. 6), for tests.
   ebpm::Dof12 bond_load(std::size_t b) const { return bonds_.load(b); }
   const ebpm::Stiffness& bond_stiffness(std::size_t b) const { return bonds_.stiffness[b]; }
@@ -163,8 +166,12 @@ class Engine {
   void rebuild_pairs();
   void rebuild_wall_lists(double t);
   void rebuild_contact_adjacency();
+  std::size_t bond_range_begin(std::size_t r) const { return bonds_.size() * r / bond_ranges_; }
   void bond_kernel();
   void process_breaks();
+  /// The bond sums of particle p from scratch, from every bond's end loads in bond order (after a
+  /// bond went the scalar way).
+  void resum_bond_loads(std::uint32_t p);
   template <bool Friction, bool Rolling>
   void contact_kernel(double increment_dt);
   void gather_kick(bool kick, double increment_dt);
@@ -199,6 +206,16 @@ class Engine {
   std::vector<std::int8_t> mode_;
   std::vector<double> break_time_;
   std::vector<std::uint32_t> bond_adj_start_, bond_adj_;  // per particle: bond index × 2 + side
+  // The bonds' end loads summed per particle by the bond kernel (bond order), read and cleared by
+  // the gather. The bonds are split into bond_ranges_ contiguous ranges (one per thread): an
+  // end whose particle's first bond is in the same range is added there (bond_direct_), the others
+  // are deferred per range and added after, in range order, so that every particle's sum keeps the
+  // bond order for any thread count.
+  Vec3Array bond_force_, bond_torque_;
+  std::size_t bond_ranges_ = 1;
+  std::vector<std::uint8_t> bond_direct_;
+  std::vector<std::vector<DeferredLoad>> deferred_;
+  std::vector<std::vector<std::uint32_t>> break_candidates_;
   std::int64_t broken_[failure_mode_count] = {0, 0, 0, 0};
   double dissipated_bank_ = 0;  // energy of broken bonds minus their contacts' initial energy
 
@@ -214,6 +231,7 @@ class Engine {
   Vec3 mean_ref_ = Vec3::Zero();
   double skin_ = 0;
   std::int64_t rebuilds_ = 0;
+  std::int64_t scalar_bond_steps_ = 0;
   std::vector<std::uint32_t> scratch_;
 
   // Walls: per wall w and particle i, entry w·n + i.

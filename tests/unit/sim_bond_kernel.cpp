@@ -1,8 +1,9 @@
 // The vectorised bond loop (sim/bond_kernel.hpp) against the scalar EBPM functions it restates:
 // on bonds with random geometry, loads and end velocities, one step of advance_bonds (in SIMD
 // lanes on this CPU) and of advance_bond_scalar (ebpm::advance, stresses, failure, end_loads) give
-// the same state, ratio and end loads bit for bit; so do bonds whose spin sends them to the scalar
-// path, and broken bonds, which keep zero loads.
+// the same state, ratio and end loads bit for bit (the lanes' end loads as they add them to the
+// particle sums); so do bonds whose spin sends them to the scalar path, and broken bonds, which
+// keep zero loads. The deferred ends of a split into ranges add up to the same sums bit for bit.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -63,9 +64,6 @@ Case make_case(std::size_t n, std::uint64_t seed, double dt, double tension_bend
     if (k % 11 == 5) {  // broken as the engine leaves a bond: no load held or applied
       c.state.set_broken(k);
       c.state.set_load(k, ebpm::Dof12{});
-      for (auto* o : {&c.state.oa_f0, &c.state.oa_f1, &c.state.oa_f2, &c.state.oa_m0, &c.state.oa_m1, &c.state.oa_m2,
-                      &c.state.ob_m0, &c.state.ob_m1, &c.state.ob_m2})
-        (*o)[k] = 0;
     }
   }
   for (std::size_t i = 0; i < x.size(); ++i) c.x[i] += dt * c.v[i];
@@ -76,22 +74,50 @@ Case make_case(std::size_t n, std::uint64_t seed, double dt, double tension_bend
 // For each tensile-stress convention of bond.tensile_stress (c = 1, −1, ½ in σ_T).
 class BondKernelConvention : public ::testing::TestWithParam<double> {};
 
+/// The per-particle sums and bookkeeping of one call of advance_bonds over [begin, end).
+struct Sums {
+  Vec3Array force, torque;
+  std::vector<DeferredLoad> deferred;
+  std::vector<std::uint32_t> candidates;
+  BondLoadSums out(const std::vector<std::uint8_t>& direct) {
+    BondLoadSums o;
+    o.force = force.data()->data();
+    o.torque = torque.data()->data();
+    o.direct = direct.data();
+    o.deferred = &deferred;
+    o.candidates = &candidates;
+    return o;
+  }
+};
+
+bool same3(const Vec3& a, const Vec3& b) { return same(a[0], b[0]) && same(a[1], b[1]) && same(a[2], b[2]); }
+
 TEST_P(BondKernelConvention, LanesEqualTheScalarEbpmFunctionsBitForBit) {
   const double dt = 6e-8;
   const std::size_t n = 1000;  // several blocks, and a remainder
   Case lanes = make_case(n, 3, dt, GetParam()), scalar = make_case(n, 3, dt, GetParam());
-  advance_bonds(lanes.state, 0, n, lanes.x, lanes.v, lanes.w, dt);
+  Sums sums{Vec3Array(2 * n, Vec3::Zero()), Vec3Array(2 * n, Vec3::Zero()), {}, {}};
+  const std::vector<std::uint8_t> direct(n, 3);
+  advance_bonds(lanes.state, 0, n, lanes.x, lanes.v, lanes.w, dt, sums.out(direct));
+  EXPECT_TRUE(sums.deferred.empty());
   int flagged = 0, broke = 0;
+  std::vector<std::uint32_t> expected_candidates;
+  std::vector<bool> was_flagged(n, false);
   for (std::size_t k = 0; k < n; ++k) {
     if (!lanes.state.alive[k]) continue;
+    if (lanes.state.ratio[k] >= 1) expected_candidates.push_back(static_cast<std::uint32_t>(k));
     if (!(std::abs(lanes.state.spin[k]) < kLaneSpinLimit)) {
       ++flagged;
+      was_flagged[k] = true;
       EXPECT_TRUE(std::isinf(lanes.state.ratio[k]));  // the marker the engine's break scan tests
       advance_bond_scalar(lanes.state, k, lanes.x, lanes.v, lanes.w, dt);
     }
     broke += lanes.state.ratio[k] >= 1;
   }
-  for (std::size_t k = 0; k < n; ++k) advance_bond_scalar(scalar.state, k, scalar.x, scalar.v, scalar.w, dt);
+  EXPECT_EQ(sums.candidates, expected_candidates);
+  std::vector<ebpm::EndLoads> reference;
+  for (std::size_t k = 0; k < n; ++k)
+    reference.push_back(advance_bond_scalar(scalar.state, k, scalar.x, scalar.v, scalar.w, dt));
   EXPECT_GE(flagged, static_cast<int>(n / 14));  // most fast spinners went the scalar way
   const BondState &L = lanes.state, &S = scalar.state;
   int compared = 0;
@@ -100,18 +126,102 @@ TEST_P(BondKernelConvention, LanesEqualTheScalarEbpmFunctionsBitForBit) {
         {&L.fx0, &S.fx0}, {&L.fx1, &S.fx1}, {&L.fx2, &S.fx2}, {&L.fy0, &S.fy0}, {&L.fy1, &S.fy1},
         {&L.fy2, &S.fy2}, {&L.fa0, &S.fa0}, {&L.fa1, &S.fa1}, {&L.fa2, &S.fa2}, {&L.ma0, &S.ma0},
         {&L.ma1, &S.ma1}, {&L.ma2, &S.ma2}, {&L.mb1, &S.mb1}, {&L.mb2, &S.mb2}, {&L.ratio, &S.ratio},
-        {&L.half_work, &S.half_work}, {&L.oa_f0, &S.oa_f0}, {&L.oa_f1, &S.oa_f1}, {&L.oa_f2, &S.oa_f2},
-        {&L.oa_m0, &S.oa_m0}, {&L.oa_m1, &S.oa_m1}, {&L.oa_m2, &S.oa_m2}, {&L.ob_m0, &S.ob_m0},
-        {&L.ob_m1, &S.ob_m1}, {&L.ob_m2, &S.ob_m2}};
+        {&L.half_work, &S.half_work}};
     for (std::size_t f = 0; f < fields.size(); ++f) {
       ASSERT_TRUE(same((*fields[f].first)[k], (*fields[f].second)[k]))
           << "bond " << k << ", field " << f << ": " << (*fields[f].first)[k] << " vs " << (*fields[f].second)[k];
       ++compared;
     }
+    // The end loads: each bond has its own two spheres, so a sphere's sum is its one end. A bond
+    // on the scalar path added nothing (the engine adds it after); bond_end_loads, which the
+    // engine uses then, gives the scalar loads for every bond that still holds.
+    const ebpm::EndLoads& R = reference[k];
+    const Vec3 fa = was_flagged[k] ? Vec3::Zero() : R.force_a, ma = was_flagged[k] ? Vec3::Zero() : R.moment_a;
+    const Vec3 fb = was_flagged[k] ? Vec3::Zero() : R.force_b, mb = was_flagged[k] ? Vec3::Zero() : R.moment_b;
+    ASSERT_TRUE(same3(sums.force[2 * k], fa) && same3(sums.torque[2 * k], ma)) << "bond " << k << ", α's end loads";
+    ASSERT_TRUE(same3(sums.force[2 * k + 1], fb) && same3(sums.torque[2 * k + 1], mb)) << "bond " << k << ", β's";
+    if (L.alive[k] != 0.0 && L.ratio[k] < 1) {
+      const BondEndLoads E = bond_end_loads(L, k);
+      ASSERT_TRUE(same3(Vec3(E.f[0], E.f[1], E.f[2]), R.force_a) && same3(Vec3(E.ma[0], E.ma[1], E.ma[2]), R.moment_a) &&
+                  same3(Vec3(E.mb[0], E.mb[1], E.mb[2]), R.moment_b))
+          << "bond " << k << ": bond_end_loads";
+    }
+    compared += 4;
   }
-  EXPECT_EQ(compared, static_cast<int>(25 * n));
+  EXPECT_EQ(compared, static_cast<int>(20 * n));
   std::cout << "bond kernel, c = " << GetParam() << ": " << flagged << " bonds on the scalar path, " << broke
             << " broke, all " << n << " bit-identical\n";
 }
 
 INSTANTIATE_TEST_SUITE_P(TensileStress, BondKernelConvention, ::testing::Values(1.0, -1.0, 0.5));
+
+// Bonds sharing particles (a chain i–i+1, then the bonds i–i+2, over 600 spheres: four bonds per
+// sphere, so the order of a sum changes its rounding), split into three ranges as
+// the engine splits them between threads: each range adds the ends whose particle's first bond
+// it holds and defers the others; the deferred ones added after, range by range, give the sums of
+// one range bit for bit (the bond order of every particle's sum is kept).
+TEST(BondKernel, RangesWithDeferredEndsSumLikeOneRange) {
+  const double dt = 6e-8;
+  const Scene scene = test::paper_scene();
+  Rng rng(11);
+  const std::size_t np = 600;
+  Vec3Array x;
+  std::vector<double> r;
+  for (std::size_t i = 0; i < np; ++i) {
+    x.push_back(Vec3(2.6e-3 * static_cast<double>(i), rng.uniform(-1e-4, 1e-4), rng.uniform(-1e-4, 1e-4)));
+    r.push_back(1.43e-3 * rng.uniform(0.95, 1.05));
+  }
+  std::vector<std::pair<int, int>> pairs;
+  for (std::size_t i = 0; i + 1 < np; ++i) pairs.emplace_back(static_cast<int>(i), static_cast<int>(i + 1));
+  for (std::size_t i = 0; i + 2 < np; ++i) pairs.emplace_back(static_cast<int>(i), static_cast<int>(i + 2));
+  const Assembly a = test::make_assembly(x, r, pairs);
+  const BondState start = make_bond_state(make_bonds(a, scene.bond, 11, a.position));
+  Vec3Array v(np), w(np);
+  for (std::size_t i = 0; i < np; ++i) {
+    v[i] = Vec3(rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-2, 2));
+    w[i] = Vec3(rng.uniform(-1e3, 1e3), rng.uniform(-1e3, 1e3), rng.uniform(-1e3, 1e3));
+  }
+  Vec3Array xs = a.position;
+  for (std::size_t i = 0; i < np; ++i) xs[i] += dt * v[i];
+  const std::size_t m = start.size();
+
+  BondState one = start;
+  Sums whole{Vec3Array(np, Vec3::Zero()), Vec3Array(np, Vec3::Zero()), {}, {}};
+  const std::vector<std::uint8_t> all(m, 3);
+  advance_bonds(one, 0, m, xs, v, w, dt, whole.out(all));
+
+  const std::size_t ranges = 3;
+  auto begin_of = [&](std::size_t q) { return m * q / ranges; };
+  auto range_of = [&](std::size_t b) {
+    std::size_t q = 0;
+    while (q + 1 < ranges && b >= begin_of(q + 1)) ++q;
+    return q;
+  };
+  std::vector<std::size_t> first(np, ranges);
+  for (std::size_t b = 0; b < m; ++b)
+    for (const std::uint32_t p : {start.a[b], start.b[b]}) first[p] = std::min(first[p], range_of(b));
+  std::vector<std::uint8_t> direct(m);
+  for (std::size_t b = 0; b < m; ++b)
+    direct[b] = static_cast<std::uint8_t>((first[start.a[b]] == range_of(b) ? 1 : 0) | (first[start.b[b]] == range_of(b) ? 2 : 0));
+  BondState split = start;
+  Sums parts{Vec3Array(np, Vec3::Zero()), Vec3Array(np, Vec3::Zero()), {}, {}};
+  std::vector<std::vector<DeferredLoad>> deferred(ranges);
+  for (std::size_t q = ranges; q-- > 0;) {  // the order the ranges run in does not matter
+    BondLoadSums o = parts.out(direct);
+    o.deferred = &deferred[q];
+    advance_bonds(split, begin_of(q), begin_of(q + 1), xs, v, w, dt, o);
+  }
+  std::size_t n_deferred = 0;
+  for (std::size_t q = 1; q < ranges; ++q)
+    for (const DeferredLoad& d : deferred[q]) {
+      parts.force[d.particle] += Vec3(d.f[0], d.f[1], d.f[2]);
+      parts.torque[d.particle] += Vec3(d.t[0], d.t[1], d.t[2]);
+      ++n_deferred;
+    }
+  EXPECT_TRUE(deferred[0].empty());
+  EXPECT_GT(n_deferred, np / 2);  // the i–i+2 bonds of the later ranges end on spheres whose first bond is earlier
+  for (std::size_t i = 0; i < np; ++i)
+    ASSERT_TRUE(same3(parts.force[i], whole.force[i]) && same3(parts.torque[i], whole.torque[i])) << "sphere " << i;
+  // The test must see non-trivial sums: every sphere has bonds on two sides.
+  EXPECT_GT(whole.force[np / 2].norm(), 0.0);
+}

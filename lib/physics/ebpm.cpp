@@ -18,6 +18,8 @@ Stiffness make_stiffness(double E, double nu, double rb, double L, double fs) {
   k.torsional = EI_L / (1 + nu);  // G J / L with J = 2 I
   k.phi = 12 * fs * E * k.inertia / (G * k.area * L * L);
   k.bend = EI_L / (L * L * (1 + k.phi));
+  k.inv_area = 1 / k.area;
+  k.radius_over_inertia = rb / k.inertia;
   return k;
 }
 

@@ -29,6 +29,9 @@ struct Stiffness {
   double torsional = 0;    // G_b J / L_b = k / (1 + ν_b), k = E_b I_b / L_b
   double phi = 0;          // φ = 12 f_s E_b I_b / (G_b A_b L_b²)
   double bend = 0;         // s = E_b I_b / (L_b³ (1 + φ)), the factor of the bending blocks
+  // The section factors of Eqs 9–13 as multipliers (the stresses take no division).
+  double inv_area = 0;       // 1 / A_b
+  double radius_over_inertia = 0;  // r_b / I_b
 };
 
 Stiffness make_stiffness(double youngs_modulus, double poisson_ratio, double bond_radius, double length,
@@ -44,6 +47,15 @@ std::array<double, 144> stiffness_matrix(const Stiffness& k);
 /// F_βx² / (2 k_a), torsion M_βx² / (2 k_t), and per bending plane
 /// L (M_α² − M_α M_β + M_β²) / (6 E I) + (M_α + M_β)² φ L / (24 E I) (bending plus shear).
 double strain_energy(const Stiffness& k, const Dof12& F);
+
+/// v / |v| as one division and three products (v itself when |v| = 0): the hot loops' normalise,
+/// which the SIMD bond lanes restate operation for operation.
+inline Vec3 unit(const Vec3& v) {
+  const double n2 = v.squaredNorm();
+  if (!(n2 > 0)) return v;
+  const double inv = 1 / std::sqrt(n2);
+  return Vec3(v[0] * inv, v[1] * inv, v[2] * inv);
+}
 
 /// Stresses of Eqs 9–13 from the current end loads. `tension_bending` is c in
 /// σ_T = F_βx/A + c r_b|M⊥|/I: 1 is Eq. 11 (the default); the scene's bond.tensile_stress picks
@@ -125,22 +137,25 @@ inline Dof12 load_increment(const Stiffness& k, const Dof12& du) {
 }
 
 inline Stresses stresses(const Stiffness& k, const Dof12& F, double tension_bending) {
-  const double axial = F[B_F] / k.area;  // F_βx / A_b, > 0 in tension (Eq. 9)
-  const double bend_a = k.radius * std::sqrt(F[A_M + 1] * F[A_M + 1] + F[A_M + 2] * F[A_M + 2]) / k.inertia;
-  const double bend_b = k.radius * std::sqrt(F[B_M + 1] * F[B_M + 1] + F[B_M + 2] * F[B_M + 2]) / k.inertia;
-  const double bend = std::max(bend_a, bend_b);
+  const double axial = F[B_F] * k.inv_area;  // F_βx / A_b, > 0 in tension (Eq. 9)
+  // max_i r_b |M_i⊥| / I_b as r_b / I_b · √(max_i |M_i⊥|²): √ is monotone, so this is the larger
+  // end's value exactly.
+  const double ma2 = F[A_M + 1] * F[A_M + 1] + F[A_M + 2] * F[A_M + 2];
+  const double mb2 = F[B_M + 1] * F[B_M + 1] + F[B_M + 2] * F[B_M + 2];
+  const double bend = k.radius_over_inertia * std::sqrt(std::max(ma2, mb2));
   Stresses s;
   s.tension = axial + tension_bending * bend;  // Eqs 9, 11 (c = 1: exactly axial + bend)
   s.compression = bend - axial;   // Eqs 10, 12: −min_i σ_C,i
-  s.shear = std::abs(F[A_M]) * k.radius / (2 * k.inertia) +
-            4 * std::sqrt(F[A_F + 1] * F[A_F + 1] + F[A_F + 2] * F[A_F + 2]) / (3 * k.area);  // Eq. 13
+  s.shear = std::abs(F[A_M]) * (0.5 * k.radius_over_inertia) +
+            std::sqrt(F[A_F + 1] * F[A_F + 1] + F[A_F + 2] * F[A_F + 2]) * (4.0 / 3.0 * k.inv_area);  // Eq. 13
   return s;
 }
 
 inline FailureMode failure(const Stresses& s, const Strengths& strength, double* ratio) {
-  const double rt = s.tension / strength.tensile;
-  const double rc = s.compression / strength.compressive;
-  const double rs = s.shear / strength.shear;
+  // As products with 1/S, as the SIMD lanes form them (with the reciprocals precomputed).
+  const double rt = s.tension * (1 / strength.tensile);
+  const double rc = s.compression * (1 / strength.compressive);
+  const double rs = s.shear * (1 / strength.shear);
   const double worst = std::max({rt, rc, rs});
   if (ratio) *ratio = worst;
   if (!(worst >= 1)) return FailureMode::intact;
@@ -161,12 +176,12 @@ inline Vec3 carry(const Vec3& y, const Vec3& a, const Vec3& b, double spin) {
     r = c * r + sn * b.cross(r);
   }
   r -= r.dot(b) * b;
-  return r.normalized();
+  return unit(r);
 }
 
 inline Dof12 advance(const Stiffness& k, Frame& frame, Dof12& F, const Vec3& axis_new, const Vec3& dd_a, const Vec3& dd_b,
               const Vec3& dtheta_a, const Vec3& dtheta_b) {
-  const Vec3 axis_mid = (frame.x + axis_new).normalized();
+  const Vec3 axis_mid = unit(frame.x + axis_new);
   const double spin = 0.5 * (dtheta_a + dtheta_b).dot(axis_mid);
   const Vec3 y_mid = carry(frame.y, frame.x, axis_mid, 0.5 * spin);
   const Vec3 z_mid = axis_mid.cross(y_mid);

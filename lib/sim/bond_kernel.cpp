@@ -39,8 +39,9 @@ BondState make_bond_state(const BondSet& bonds) {
   s.b = bonds.b;
   s.stiffness = bonds.stiffness;
   s.tension_bending = bonds.tension_bending;
-  for (auto* v : {&s.area, &s.radius, &s.inertia, &s.axial, &s.torsional, &s.kb_a, &s.kb_b, &s.kb_c, &s.kb_d,
-                  &s.s_tensile, &s.s_compressive, &s.s_shear, &s.fx0, &s.fx1, &s.fx2, &s.fy0, &s.fy1, &s.fy2})
+  for (auto* v : {&s.inv_area, &s.radius_over_inertia, &s.axial, &s.torsional, &s.kb_a, &s.kb_b, &s.kb_c, &s.kb_d,
+                  &s.s_tensile, &s.s_compressive, &s.s_shear, &s.inv_tensile, &s.inv_compressive, &s.inv_shear,
+                  &s.fx0, &s.fx1, &s.fx2, &s.fy0, &s.fy1, &s.fy2})
     v->resize(m);
   for (auto* v : {&s.fa0, &s.fa1, &s.fa2, &s.ma0, &s.ma1, &s.ma2, &s.mb1, &s.mb2, &s.ratio, &s.half_work, &s.spin})
     v->assign(m, 0.0);
@@ -48,9 +49,8 @@ BondState make_bond_state(const BondSet& bonds) {
   s.alive.assign(m, 1.0);
   for (std::size_t k = 0; k < m; ++k) {
     const ebpm::Stiffness& K = bonds.stiffness[k];
-    s.area[k] = K.area;
-    s.radius[k] = K.radius;
-    s.inertia[k] = K.inertia;
+    s.inv_area[k] = K.inv_area;
+    s.radius_over_inertia[k] = K.radius_over_inertia;
     s.axial[k] = K.axial;
     s.torsional[k] = K.torsional;
     // The bending entries exactly as ebpm::load_increment forms them.
@@ -62,6 +62,9 @@ BondState make_bond_state(const BondSet& bonds) {
     s.s_tensile[k] = bonds.strength[k].tensile;
     s.s_compressive[k] = bonds.strength[k].compressive;
     s.s_shear[k] = bonds.strength[k].shear;
+    s.inv_tensile[k] = 1 / s.s_tensile[k];
+    s.inv_compressive[k] = 1 / s.s_compressive[k];
+    s.inv_shear[k] = 1 / s.s_shear[k];
     s.set_frame(k, bonds.frame[k]);
   }
   return s;
@@ -92,8 +95,8 @@ inline void carry3(double y0, double y1, double y2, double a0, double a1, double
   r0 -= rb * b0;
   r1 -= rb * b1;
   r2 -= rb * b2;
-  const double n2 = dot3(r0, r1, r2, r0, r1, r2), n = std::sqrt(n2);
-  const double q0 = r0 / n, q1 = r1 / n, q2 = r2 / n;  // computed always: no branch in the lanes
+  const double n2 = dot3(r0, r1, r2, r0, r1, r2), inv = 1 / std::sqrt(n2);
+  const double q0 = r0 * inv, q1 = r1 * inv, q2 = r2 * inv;  // ebpm::unit, computed always: no branch in the lanes
   o0 = n2 > 0 ? q0 : r0;
   o1 = n2 > 0 ? q1 : r1;
   o2 = n2 > 0 ? q2 : r2;
@@ -155,12 +158,12 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void advance_bonds(
   const double* __restrict W = w.data()->data();
   const std::uint32_t* __restrict ia = s.a.data();
   const std::uint32_t* __restrict ib = s.b.data();
-  const double *__restrict area = s.area.data(), *__restrict radius = s.radius.data(),
-               *__restrict inertia = s.inertia.data(), *__restrict axial = s.axial.data(),
+  const double *__restrict inv_area = s.inv_area.data(), *__restrict r_over_i = s.radius_over_inertia.data(),
+               *__restrict axial = s.axial.data(),
                *__restrict torsional = s.torsional.data(), *__restrict ka = s.kb_a.data(),
                *__restrict kb = s.kb_b.data(), *__restrict kc = s.kb_c.data(), *__restrict kd = s.kb_d.data(),
-               *__restrict st = s.s_tensile.data(), *__restrict sc = s.s_compressive.data(),
-               *__restrict ss = s.s_shear.data();
+               *__restrict inv_st = s.inv_tensile.data(), *__restrict inv_sc = s.inv_compressive.data(),
+               *__restrict inv_ss = s.inv_shear.data();
   double *__restrict fx0 = s.fx0.data(), *__restrict fx1 = s.fx1.data(), *__restrict fx2 = s.fx2.data(),
          *__restrict fy0 = s.fy0.data(), *__restrict fy1 = s.fy1.data(), *__restrict fy2 = s.fy2.data();
   double *__restrict FA0 = s.fa0.data(), *__restrict FA1 = s.fa1.data(), *__restrict FA2 = s.fa2.data(),
@@ -207,13 +210,13 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void advance_bonds(
     for (std::size_t l = 0; l < count; ++l) {
       const std::size_t k = block + l;
       const double d0 = g.d0[l], d1 = g.d1[l], d2 = g.d2[l];
-      const double dn2 = dot3(d0, d1, d2, d0, d1, d2), dn = std::sqrt(dn2);
-      const double dq0 = d0 / dn, dq1 = d1 / dn, dq2 = d2 / dn;
+      const double dn2 = dot3(d0, d1, d2, d0, d1, d2), dinv = 1 / std::sqrt(dn2);
+      const double dq0 = d0 * dinv, dq1 = d1 * dinv, dq2 = d2 * dinv;
       const double n0 = dn2 > 0 ? dq0 : d0, n1 = dn2 > 0 ? dq1 : d1, n2 = dn2 > 0 ? dq2 : d2;
       const double x0 = fx0[k], x1 = fx1[k], x2 = fx2[k];
       const double s0 = x0 + n0, s1 = x1 + n1, s2 = x2 + n2;
-      const double sn2 = dot3(s0, s1, s2, s0, s1, s2), sn = std::sqrt(sn2);
-      const double sq0 = s0 / sn, sq1 = s1 / sn, sq2 = s2 / sn;
+      const double sn2 = dot3(s0, s1, s2, s0, s1, s2), sinv = 1 / std::sqrt(sn2);
+      const double sq0 = s0 * sinv, sq1 = s1 * sinv, sq2 = s2 * sinv;
       const double m0 = sn2 > 0 ? sq0 : s0, m1 = sn2 > 0 ? sq1 : s1, m2 = sn2 > 0 ? sq2 : s2;
       const double ta0 = dt * g.wa0[l], ta1 = dt * g.wa1[l], ta2 = dt * g.wa2[l];
       const double tb0 = dt * g.wb0[l], tb1 = dt * g.wb1[l], tb2 = dt * g.wb2[l];
@@ -313,14 +316,12 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void advance_bonds(
       const bool adv = live & !flagged;
       const double F0 = FA0[k], F1 = FA1[k], F2 = FA2[k], F3 = MA0[k], F4 = MA1[k], F5 = MA2[k], F10 = MB1[k],
                    F11 = MB2[k];
-      const double ax = -F0 / area[k];
-      const double bend_a = radius[k] * std::sqrt(F4 * F4 + F5 * F5) / inertia[k];
-      const double bend_b = radius[k] * std::sqrt(F10 * F10 + F11 * F11) / inertia[k];
-      const double bend = bend_a < bend_b ? bend_b : bend_a;
+      const double ax = -F0 * inv_area[k];
+      const double ma2 = F4 * F4 + F5 * F5, mb2 = F10 * F10 + F11 * F11;
+      const double bend = r_over_i[k] * std::sqrt(ma2 < mb2 ? mb2 : ma2);
       const double tension = ax + c_bend * bend, compression = bend - ax;
-      const double shear =
-          std::abs(F3) * radius[k] / (2 * inertia[k]) + 4 * std::sqrt(F1 * F1 + F2 * F2) / (3 * area[k]);
-      const double rt = tension / st[k], rc = compression / sc[k], rs = shear / ss[k];
+      const double shear = std::abs(F3) * (0.5 * r_over_i[k]) + std::sqrt(F1 * F1 + F2 * F2) * (4.0 / 3.0 * inv_area[k]);
+      const double rt = tension * inv_st[k], rc = compression * inv_sc[k], rs = shear * inv_ss[k];
       double worst = rt;
       worst = worst < rc ? rc : worst;
       worst = worst < rs ? rs : worst;
@@ -386,7 +387,7 @@ ebpm::EndLoads advance_bond_scalar(BondState& s, std::size_t k, const Vec3Array&
   ebpm::Frame frame = s.frame(k);
   Dof12 F = s.load(k);
   const Dof12 du =
-      ebpm::advance(s.stiffness[k], frame, F, (x[j] - x[i]).normalized(), dt * v[i], dt * v[j], dt * w[i], dt * w[j]);
+      ebpm::advance(s.stiffness[k], frame, F, ebpm::unit(x[j] - x[i]), dt * v[i], dt * v[j], dt * w[i], dt * w[j]);
   s.set_frame(k, frame);
   s.set_load(k, F);
   double ratio = 0;

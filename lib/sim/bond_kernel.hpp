@@ -31,10 +31,11 @@ inline constexpr double kLaneSpinLimit = 1e-2;
 struct BondState {
   std::size_t size() const { return a.size(); }
   std::vector<std::uint32_t> a, b;  // ends α, β
-  // Constants of Eq. 6 and the sections (ebpm::Stiffness), and the K entries of the bending
-  // blocks: kb_a = 12 s, kb_b = 6 s L, kb_c = (4 + φ) s L², kb_d = (2 − φ) s L².
-  std::vector<double> area, radius, inertia, axial, torsional, kb_a, kb_b, kb_c, kb_d;
-  std::vector<double> s_tensile, s_compressive, s_shear;
+  // Constants of Eq. 6 and the sections (ebpm::Stiffness: 1/A, r/I), and the K entries of the
+  // bending blocks: kb_a = 12 s, kb_b = 6 s L, kb_c = (4 + φ) s L², kb_d = (2 − φ) s L².
+  std::vector<double> inv_area, radius_over_inertia, axial, torsional, kb_a, kb_b, kb_c, kb_d;
+  std::vector<double> s_tensile, s_compressive, s_shear;  // S_T, S_C, S_S
+  std::vector<double> inv_tensile, inv_compressive, inv_shear;  // their reciprocals, for the lanes
   double tension_bending = 1.0;  // c of σ_T = F_βx/A + c r_b|M⊥|/I (ebpm::stresses)
   std::vector<double> fx0, fx1, fx2, fy0, fy1, fy2;  // frame x̂ and ŷ
   // The end loads F = K u in local components. F_β (force) = −F_α and M_βx = −M_αx exactly, so

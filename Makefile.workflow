@@ -95,7 +95,8 @@ asan: deps
 	ctest --preset asan -j$(JOBS) --output-on-failure
 
 # libFuzzer smoke run of every reader harness (tests/fuzz; docs/testing.md, "Fuzzing"): a clang
-# ASan+UBSan build in build-fuzz/, then 15 s of each harness from its seeds (CTest label fuzz).
+# ASan+UBSan build in build-fuzz/, then a fixed-seed run of each harness from its seeds (CTest
+# label fuzz; the same inputs every time).
 fuzz-smoke: deps
 	JOBS=$(JOBS) scripts/fuzz-smoke
 

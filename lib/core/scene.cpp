@@ -53,7 +53,9 @@ std::string type_name(const json& v) {
 }
 
 std::string show(const json& v) {
-  std::string s = v.dump();
+  // Strings are valid UTF-8 (the parser checks a file, apply_override an override); `replace`
+  // keeps a message from throwing should one not be.
+  std::string s = v.dump(-1, ' ', false, json::error_handler_t::replace);
   return s.size() > 60 ? s.substr(0, 57) + "..." : s;
 }
 
@@ -243,6 +245,14 @@ void apply_override(json& j, const std::string& key_value) {
   if (!j.is_object())  // a scene file whose top level is not an object: nothing to override in it
     throw InputError("override " + key_value + ": the scene is not a JSON object (its top level is " +
                      std::string(j.type_name()) + ")");
+  // A scene is written back as JSON (the provenance of every output), which must be UTF-8: refuse
+  // an override that is not, as the parser refuses such a file.
+  try {
+    (void)json(key_value).dump();
+  } catch (const json::type_error&) {
+    throw InputError("override " + json(key_value).dump(-1, ' ', false, json::error_handler_t::replace) +
+                     ": not valid UTF-8 text");
+  }
   json* node = &j;
   std::stringstream ss(key);
   std::string part, walked;

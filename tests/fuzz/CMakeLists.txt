@@ -4,7 +4,9 @@
 #  - every build: fuzz_replay_<name> runs each seed and finding once (CTest fuzz-replay:<name>,
 #    label unit);
 #  - -DDEMBREAK_FUZZ=ON (clang): fuzz_<name> is a libFuzzer binary, and CTest fuzz:<name> (label
-#    fuzz) fuzzes it for 15 s from the seeds (smoke.sh). Long runs: scripts/fuzz-run.
+#    fuzz) runs it on a fixed number of inputs mutated from the seeds with the fixed seed 1
+#    (smoke.sh: repeatable, so fit for CI; smoke_runs_<name> below, each ≈ 10–30 s under ASan).
+#    The search for new findings is scripts/fuzz-run.
 set(harnesses scene packing assembly impact fragments sizes psd master_curve)
 set(harness_libs_scene dembreak::core)
 set(harness_libs_packing dembreak::bond dembreak::io)
@@ -14,6 +16,16 @@ set(harness_libs_fragments dembreak::analysis)
 set(harness_libs_sizes dembreak::analysis)
 set(harness_libs_psd dembreak::fit)
 set(harness_libs_master_curve dembreak::fit)
+# Inputs per smoke run: the harnesses differ by two orders of magnitude in speed (an assembly
+# input runs the whole validation of a body, a psd.json input is one small JSON file).
+set(smoke_runs_scene 20000)
+set(smoke_runs_packing 2000)
+set(smoke_runs_assembly 300)
+set(smoke_runs_impact 2000)
+set(smoke_runs_fragments 300)
+set(smoke_runs_sizes 2000)
+set(smoke_runs_psd 20000)
+set(smoke_runs_master_curve 4000)
 foreach(h ${harnesses})
   file(GLOB findings CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/data/bad/fuzz_${h}_*)
   list(FILTER findings EXCLUDE REGEX "\\.expect$")
@@ -32,9 +44,9 @@ foreach(h ${harnesses})
     target_compile_definitions(fuzz_${h} PRIVATE DEMBREAK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     target_link_options(fuzz_${h} PRIVATE -fsanitize=fuzzer)
     set_target_properties(fuzz_${h} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
-    # 15 s of fuzzing from the seeds; findings inside libhdf5 are reported, not failed (smoke.sh).
+    # A fixed-seed run of smoke_runs_<h> inputs; findings inside libhdf5 are reported, not failed.
     add_test(NAME fuzz:${h} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/smoke.sh $<TARGET_FILE:fuzz_${h}> ${corpus}
-                                    ${CMAKE_BINARY_DIR}/fuzz/smoke_${h} 15)
+                                    ${CMAKE_BINARY_DIR}/fuzz/smoke_${h} ${smoke_runs_${h}})
     set_tests_properties(fuzz:${h} PROPERTIES LABELS fuzz TIMEOUT 900)
   endif()
 endforeach()

@@ -17,10 +17,14 @@
 
 namespace dembreak::fuzz {
 
-/// A file under $TMPDIR (default /tmp) unique to this process and `tag`, removed at exit.
+/// A file under $TMPDIR (default /tmp) unique to this process and `tag`, removed at exit. The pid
+/// is written with a fixed width, so that the name's length (which error messages carry) does not
+/// vary from run to run: a fixed-seed run (tests/fuzz/smoke.sh) then sees the same inputs.
 inline std::string temp_file(const std::string& tag, const std::string& ext) {
   const char* dir = std::getenv("TMPDIR");
-  return std::string(dir && *dir ? dir : "/tmp") + "/dembreak-fuzz-" + std::to_string(::getpid()) + "-" + tag + ext;
+  char pid[16];
+  std::snprintf(pid, sizeof pid, "%010ld", static_cast<long>(::getpid()));
+  return std::string(dir && *dir ? dir : "/tmp") + "/dembreak-fuzz-" + pid + "-" + tag + ext;
 }
 
 inline void write_bytes(const std::string& path, std::string_view bytes) {

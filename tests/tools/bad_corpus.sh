@@ -57,6 +57,23 @@ for f in "$BAD"/fuzz_packing_*; do
   [ -z "$(ls -A "$WORK/out")" ] || fail "$(basename "$f"): left $(ls -A "$WORK/out")"
 done
 
+# A scene finding is the scene file, then NUL-separated --set overrides (tests/fuzz/fuzz_scene.cpp).
+for f in "$BAD"/fuzz_scene_*; do
+  case "$f" in *.expect) continue ;; esac
+  ran=$((ran + 1))
+  rm -rf "$WORK/out" && mkdir -p "$WORK/out"
+  parts=()
+  readarray -d '' parts <"$f"
+  printf '%s' "${parts[0]}" >"$WORK/scene.json"
+  sets=()
+  for p in "${parts[@]:1}"; do sets+=(--set "$p"); done
+  timeout 60 "$BIN/pack" "$WORK/scene.json" "${sets[@]}" -o "$WORK/out/packing.h5" >"$WORK/stdout" 2>"$WORK/stderr"
+  rc=$?
+  [ "$rc" = 2 ] || fail "$(basename "$f"): pack exit $rc, expected 2: $(head -c 300 "$WORK/stderr")"
+  grep -qF -- "$(cat "$f.expect")" "$WORK/stderr" || fail "$(basename "$f"): stderr lacks '$(cat "$f.expect")': $(head -c 300 "$WORK/stderr")"
+  [ -z "$(ls -A "$WORK/out")" ] || fail "$(basename "$f"): left $(ls -A "$WORK/out")"
+done
+
 [ "$ran" -ge 60 ] || fail "only $ran cases in the corpus"
 echo "bad_corpus: $ran cases, $fails failures"
 [ "$fails" = 0 ]

@@ -4,6 +4,7 @@
 # Makefile.workflow (BIN, build).
 #   make -f Makefile.workflow calibration                       # small cylinders, 3 seeds (~ minutes)
 #   make -f Makefile.workflow calibration CAL_SIZE=tiny CAL_TESTS=ucs CAL_SEEDS=1 CAL_SPEEDS=0.025 CAL_XI=
+#   make -f Makefile.workflow calibration CAL_SIZE=full CAL=results/calibration-full CAL_SEEDS=1 CAL_SPEED=0.05 CAL_SPEEDS= CAL_XI=
 # A DAG of files: every run writes atomically, so an interrupted study resumes where it stopped.
 #
 # Layout under $(CAL)/ (= results/calibration):
@@ -16,6 +17,9 @@ CAL        ?= results/calibration
 CAL_PY     ?= /usr/bin/python3
 CAL_TIMED  ?= $(CAL_PY) pipelines/timed.py
 CAL_SIZE   ?= small
+# The scenes of a size: ucs-<size>.json and bts-<size>.json; `full` is the paper's own ucs.json and
+# bts.json (100 × 200 mm, 77,808 spheres).
+CAL_SUFFIX = $(if $(filter full,$(CAL_SIZE)),,-$(CAL_SIZE))
 CAL_TESTS  ?= ucs bts
 CAL_SEEDS  ?= 1 2 3
 CAL_SPEED  ?= 0.025
@@ -51,16 +55,16 @@ cal_speed = $(word 1,$(subst _, ,$(patsubst v%,%,$(notdir $(1)))))
 cal_seed = $(patsubst s%,%,$(word 2,$(subst _, ,$(notdir $(1)))))
 cal_xi = $(patsubst xi%,%,$(word 3,$(subst _, ,$(notdir $(1)))))
 
-$(CAL)/seed%/packing.h5: data/scenes/ucs-$(CAL_SIZE).json $(BIN)/pack
+$(CAL)/seed%/packing.h5: data/scenes/ucs$(CAL_SUFFIX).json $(BIN)/pack
 	@mkdir -p $(@D)
 	@$(CAL_TIMED) $@ $(BIN)/pack $< --seed $* -o $@
 
-$(CAL)/seed%/assembly.h5: $(CAL)/seed%/packing.h5 data/scenes/ucs-$(CAL_SIZE).json $(BIN)/bond
-	@$(CAL_TIMED) $@ $(BIN)/bond data/scenes/ucs-$(CAL_SIZE).json $< -o $@
+$(CAL)/seed%/assembly.h5: $(CAL)/seed%/packing.h5 data/scenes/ucs$(CAL_SUFFIX).json $(BIN)/bond
+	@$(CAL_TIMED) $@ $(BIN)/bond data/scenes/ucs$(CAL_SUFFIX).json $< -o $@
 
-$(CAL)/%/test.h5: $$(CAL)/seed$$(call cal_seed,$$*)/assembly.h5 data/scenes/$$(call cal_test,$$*)-$$(CAL_SIZE).json $(BIN)/simulate
+$(CAL)/%/test.h5: $$(CAL)/seed$$(call cal_seed,$$*)/assembly.h5 data/scenes/$$(call cal_test,$$*)$$(CAL_SUFFIX).json $(BIN)/simulate
 	@mkdir -p $(@D)
-	@$(CAL_TIMED) $@ $(BIN)/simulate data/scenes/$(call cal_test,$*)-$(CAL_SIZE).json $< -o $@ \
+	@$(CAL_TIMED) $@ $(BIN)/simulate data/scenes/$(call cal_test,$*)$(CAL_SUFFIX).json $< -o $@ \
 	  --threads $(CAL_THREADS) --snapshots $(CAL_SNAPSHOTS) --set loading.platen_speed=$(call cal_speed,$*) \
 	  $(if $(call cal_xi,$*),--set numerics.time_step_factor=$(call cal_xi,$*))
 
@@ -87,7 +91,7 @@ CAL_SEARCH_PY  := pipelines/calibrate_strength.py
 # Bad input stops here, before any build or run (exit 2 naming the variable and the value).
 ifneq ($(filter calibrate-strength dag-calibrate-strength,$(MAKECMDGOALS)),)
 cal_search_error := $(shell $(CAL_PY) $(CAL_SEARCH_PY) --check --test '$(CAL_TARGET)' \
-  --target-mpa '$(CAL_TARGET_MPA)' --scene 'data/scenes/$(CAL_TARGET)-$(CAL_SIZE).json' --seeds '$(CAL_SEEDS)' 2>&1 >/dev/null)
+  --target-mpa '$(CAL_TARGET_MPA)' --scene 'data/scenes/$(CAL_TARGET)$(CAL_SUFFIX).json' --seeds '$(CAL_SEEDS)' 2>&1 >/dev/null)
 ifneq ($(strip $(cal_search_error)),)
 $(error $(cal_search_error))
 endif
@@ -102,6 +106,6 @@ endif
 
 dag-calibrate-strength: $(foreach s,$(CAL_SEEDS),$(CAL)/seed$(s)/assembly.h5) $(BIN)/simulate $(BIN)/measure-strength
 	$(CAL_PY) $(CAL_SEARCH_PY) --bin $(BIN) --test $(CAL_TARGET) --target-mpa $(CAL_TARGET_MPA) \
-	  --scene data/scenes/$(CAL_TARGET)-$(CAL_SIZE).json --seeds "$(CAL_SEEDS)" --assembly-dir $(CAL) \
+	  --scene data/scenes/$(CAL_TARGET)$(CAL_SUFFIX).json --seeds "$(CAL_SEEDS)" --assembly-dir $(CAL) \
 	  --speed $(CAL_SPEED) --threads $(CAL_THREADS) --tolerance $(CAL_TOLERANCE) --max-trials $(CAL_MAX_TRIALS) \
 	  --out $(CAL_SEARCH) $(foreach kv,$(CAL_SEARCH_SET),--set $(kv))

@@ -3,11 +3,13 @@
 
 Extracts the data of figure NAME from the inputs (statistics.json of pipelines/ensemble.py for
 Figs 13, 18, 19, 20, with master-curve.json beside it when the master curve was fitted; psd.json
-files of one body for Fig. 17; impact.h5 files for Fig. 5) into FIGDIR/data/NAME.dat (gnuplot blocks separated by two blank lines, one per curve) and
+files of one body for Fig. 17; impact.h5 files for Figs 5, 6 and 8) into FIGDIR/data/NAME.dat (gnuplot blocks separated by two blank lines, one per curve) and
 FIGDIR/data/NAME.vars.gp (the curve labels and panel layout), then runs pipelines/NAME.gp with
 gnuplot twice (fmt "png": pngcairo, fmt "svg") into temporary files renamed to FIGDIR/NAME.png
 and FIGDIR/NAME.svg only when both succeeded. Figures (Wang, Ge & Chen 2022):
   fig05_failure_modes       cumulative broken bonds by failure mode vs time, normal impacts (Fig. 5)
+  fig06_bond_breakage       mid-plane bonds intact/broken at 4 times, slowest and fastest normal impact (Figs 6–7)
+  fig08_velocity_stress     mid-plane particle speed and bond stress ratio, fastest impacts (Figs 8–11)
   fig13_damage_ratio        damage ratio (Eq. 17) vs impact velocity, one line per angle (Fig. 13)
   fig17_size_distribution   cumulative mass fraction vs D2/l0, one panel per angle (Fig. 17)
   fig18_breakage_ratio      breakage ratio vs impact velocity, one line per angle (Fig. 18)
@@ -236,6 +238,133 @@ def failure_modes(impacts):
     return blocks(rows), {"labels": words([c[0] for c in cases]), "angles": words(sorted(angles))}
 
 
+def read_impact(path, datasets, attributes):
+    """{name: float array or root attribute} of one impact.h5; a missing file, dataset or attribute, or
+    inconsistent shapes, fail (exit 2) naming the file and what is wrong."""
+    try:
+        f = h5py.File(path, "r")
+    except OSError as e:
+        fail(f"{path}: cannot read the impact: {e}")
+    out = {}
+    with f:
+        for d in datasets:
+            if d not in f or not isinstance(f[d], h5py.Dataset):
+                fail(f"{path}: /{d}: missing")
+            out[d] = np.asarray(f[d], dtype=float)
+        for a in attributes:
+            if a not in f.attrs:
+                fail(f"{path}: root attribute {a}: missing")
+            out[a] = float(f.attrs[a])
+    n = out["initial/position"].shape[0] if "initial/position" in out else None
+    for d, arr in out.items():
+        if d in ("initial/position", "particles/position", "particles/velocity") and arr.shape != (n, 3):
+            fail(f"{path}: /{d}: shape {arr.shape}, expected ({n}, 3)")
+        if d == "particles/radius" and arr.shape != (n,):
+            fail(f"{path}: /{d}: shape {arr.shape}, expected ({n},)")
+    if "bonds/particles" in out:
+        pairs = out["bonds/particles"]
+        m = pairs.shape[0]
+        if pairs.ndim != 2 or pairs.shape[1] != 2 or m == 0:
+            fail(f"{path}: /bonds/particles: shape {pairs.shape}, expected (M, 2) with M > 0")
+        if pairs.min() < 0 or pairs.max() >= n:
+            fail(f"{path}: /bonds/particles: index outside 0..{n - 1}")
+        out["bonds/particles"] = pairs.astype(np.int64)
+        for d in ("bonds/intact", "bonds/break_time", "bonds/stress_ratio"):
+            if d in out and out[d].shape != (m,):
+                fail(f"{path}: /{d}: shape {out[d].shape}, expected ({m},) as /bonds/particles")
+    out["path"] = path
+    return out
+
+
+def mid_slice(c):
+    """The mid-plane slice of the body (paper Figs 6–11): spheres with |y − y_centre| below the mean
+    radius, y_centre the mean y at t = 0; returns the particle mask and the mask of the bonds with both
+    ends in it."""
+    y = c["initial/position"][:, 1]
+    inside = np.abs(y - y.mean()) < c["particles/radius"].mean()
+    pairs = c["bonds/particles"]
+    bonds = inside[pairs[:, 0]] & inside[pairs[:, 1]]
+    if not bonds.any():
+        fail(f"{c['path']}: /initial/position: no bond in the mid-plane slice (|y − y_centre| < mean radius)")
+    return inside, bonds
+
+
+def rows_or_nan(rows, columns):
+    """A gnuplot block that is never empty (an empty block would shift the indices); the figure
+    skips a block whose count (a figure variable) is 0."""
+    return rows or [" ".join(["NaN"] * columns)]
+
+
+def gp_array(name, values):
+    """A figure variable line `array name[n] = [...]` as figures.py writes them (key = value)."""
+    return f"array {name}[{len(values)}]", "[" + ", ".join(values) + "]"
+
+
+def bond_breakage(impacts, panels=4):
+    """Paper Figs 6–7: the bonds of the mid-plane slice at their t = 0 positions, intact or broken by
+    each of `panels` times evenly spaced in (0, end time], one row per impact (by velocity)."""
+    keys = ("initial/position", "particles/radius", "bonds/particles", "bonds/break_time")
+    cases = sorted((read_impact(p, keys, ("velocity", "angle_deg", "end_time")) for p in impacts),
+                   key=lambda c: c["velocity"])
+    out, titles, percents, extent = [], [], [], []
+    for c in cases:
+        inside, bonds = mid_slice(c)
+        pos, r = c["initial/position"] * 1e3, c["particles/radius"] * 1e3
+        out.append([f"{x:.9g} {z:.9g} {q:.9g}" for (x, _, z), q in zip(pos[inside], r[inside])])
+        extent += [pos[inside, 0].min() - r.max(), pos[inside, 0].max() + r.max(),
+                   pos[inside, 2].min() - r.max(), pos[inside, 2].max() + r.max()]
+        pairs, bt = c["bonds/particles"][bonds], c["bonds/break_time"]
+        for k in range(1, panels + 1):
+            t = c["end_time"] * k / panels
+            percent = 100 * np.count_nonzero(bt <= t) / bt.size  # NaN (intact) compares false
+            broken = bt[bonds] <= t
+            order = np.argsort(broken, kind="stable")  # broken bonds drawn last, on top
+            out.append([f"{pos[i, 0]:.9g} {pos[i, 2]:.9g} {pos[j, 0] - pos[i, 0]:.9g} {pos[j, 2] - pos[i, 2]:.9g} "
+                        f"{int(b)}" for (i, j), b in zip(pairs[order], broken[order])] or ["NaN NaN NaN NaN 0"])
+            percents.append(percent)
+            titles.append(gp_string(f"v = {c['velocity']:g} m/s, t = {t * 1e3:.3g} ms, broken {percent:.1f} %"))
+    e = np.array(extent).reshape(-1, 4)
+    variables = {"labels": words([c["velocity"] for c in cases]), "angles": words(sorted({c["angle_deg"] for c in cases})),
+                 "rows": len(cases), "panels": panels, "broken_percent": gp_string(" ".join(f"{p:.12g}" for p in percents)),
+                 "x_min": f"{e[:, 0].min():.9g}", "x_max": f"{e[:, 1].max():.9g}",
+                 "z_min": f"{e[:, 2].min():.9g}", "z_max": f"{e[:, 3].max():.9g}"}
+    variables.update([gp_array("panel_title", titles)])
+    return blocks(out), variables
+
+
+def velocity_stress(impacts):
+    """Paper Figs 8–11: per impact (one angle each, 90° first), the mid-plane slice at the final
+    positions coloured by particle speed, and its bonds at their t = 0 midpoints coloured by the
+    stress ratio (intact) or drawn grey (broken)."""
+    keys = ("initial/position", "particles/position", "particles/velocity", "particles/radius",
+            "bonds/particles", "bonds/intact", "bonds/stress_ratio")
+    cases = sorted((read_impact(p, keys, ("velocity", "angle_deg")) for p in impacts),
+                   key=lambda c: -c["angle_deg"])
+    out, n_intact, n_broken, speed_max = [], [], [], 0.0
+    for c in cases:
+        inside, bonds = mid_slice(c)
+        pos, r = c["particles/position"] * 1e3, c["particles/radius"] * 1e3
+        speed = np.linalg.norm(c["particles/velocity"], axis=1)
+        speed_max = max(speed_max, float(speed[inside].max()))
+        out.append([f"{p[0]:.9g} {p[2]:.9g} {q:.9g} {s:.9g}" for p, q, s in zip(pos[inside], r[inside], speed[inside])])
+        p0 = c["initial/position"] * 1e3
+        pairs = c["bonds/particles"]
+        mid = (p0[pairs[:, 0]] + p0[pairs[:, 1]]) / 2
+        intact = bonds & (c["bonds/intact"] != 0)
+        broken = bonds & (c["bonds/intact"] == 0)
+        out.append(rows_or_nan([f"{m[0]:.9g} {m[2]:.9g} {s:.9g}"
+                                for m, s in zip(mid[intact], c["bonds/stress_ratio"][intact])], 3))
+        out.append(rows_or_nan([f"{m[0]:.9g} {m[2]:.9g}" for m in mid[broken]], 2))
+        n_intact.append(int(intact.sum()))
+        n_broken.append(int(broken.sum()))
+    speeds = {c["velocity"] for c in cases}
+    if len(speeds) != 1:
+        fail(f"fig08_velocity_stress: the impacts must share one speed, got {sorted(speeds)} m/s")
+    variables = {"speed": gp_string(f"{speeds.pop():g}"), "labels": words([c["angle_deg"] for c in cases]), "rows": len(cases),
+                 "n_intact": words(n_intact), "n_broken": words(n_broken), "speed_max": f"{max(speed_max, 1e-9):.9g}"}
+    return blocks(out), variables
+
+
 def main(argv):
     if len(argv) < 4:
         fail("usage: figures.py NAME FIGDIR INPUT...")
@@ -245,6 +374,8 @@ def main(argv):
     impacts = [p for p in inputs if p.endswith(".h5")]
     st = read_statistics(statistics[0]) if statistics else None
     makers = {"fig05_failure_modes": (impacts, lambda: failure_modes(impacts)),
+              "fig06_bond_breakage": (impacts, lambda: bond_breakage(impacts)),
+              "fig08_velocity_stress": (impacts, lambda: velocity_stress(impacts)),
               "fig13_damage_ratio": (st, lambda: ratio_vs_velocity(st, "damage_ratio")),
               "fig17_size_distribution": (psds, lambda: size_distribution(psds)),
               "fig18_breakage_ratio": (st, lambda: ratio_vs_velocity(st, "breakage_ratio")),
@@ -255,7 +386,7 @@ def main(argv):
     needed, make = makers[name]
     if not needed:
         fail(f"{name}: no input files (" + ("statistics.json" if name[3:5] in ("13", "18", "19", "20") else
-                                           "impact.h5" if name.startswith("fig05") else "psd.json") + ")")
+                                           "impact.h5" if name[3:5] in ("05", "06", "08") else "psd.json") + ")")
     data, variables = make()
 
     datadir = os.path.join(figdir, "data")

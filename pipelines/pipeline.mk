@@ -30,6 +30,10 @@ ifneq ($(.SHELLSTATUS),0)
 $(error cannot read the sweep of $(SCENE_FILE) (see above))
 endif
 NORMAL_CASES := $(shell $(PY) $(PIPE)/sweep.py $(SCENE_FILE) --steepest)
+# Figs 6 and 8 (pipelines/figures.mk): the normal impacts at the slowest and fastest speed, and
+# every angle at the fastest speed.
+EXTREME_NORMAL_CASES := $(shell $(PY) $(PIPE)/sweep.py $(SCENE_FILE) --steepest --extreme-speeds)
+FASTEST_CASES := $(shell $(PY) $(PIPE)/sweep.py $(SCENE_FILE) --fastest)
 SCENE_SEED := $(shell $(PY) $(PIPE)/sweep.py $(SCENE_FILE) --scene-seed)
 ifneq ($(.SHELLSTATUS),0)
 $(error cannot read assembly.seed of $(SCENE_FILE) (see above))
@@ -46,7 +50,7 @@ SEEDS_SORTED := $(if $(RUNS_DAG),$(shell printf '%s\n' $(SEEDS) | sort -n))
 seed_dir = $(if $(filter $(SCENE_SEED),$(1)),$(RESULTS),$(RESULTS)/seed$(1))
 seed_set = $(if $(filter $(SCENE_SEED),$(1)),,--set assembly.seed=$(1))
 BODIES := $(foreach s,$(SEEDS_SORTED),$(call seed_dir,$(s)))
-# Figs 5 and 17 (one curve per case, not a statistic) show one body: the scene's seed when it is
+# Figs 5, 6, 8 and 17 (one curve or picture per case, not a statistic) show one body: the scene's seed when it is
 # among SEEDS, else the smallest seed.
 FIRST_BODY := $(call seed_dir,$(if $(filter $(SCENE_SEED),$(SEEDS_SORTED)),$(SCENE_SEED),$(firstword $(SEEDS_SORTED))))
 runs_of = $(foreach c,$(CASES),$(1)/$(c))

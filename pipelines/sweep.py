@@ -1,10 +1,12 @@
 #!/usr/bin/python3
-"""sweep.py SCENE.json [--steepest | --scene-seed]: the impact cases of a scene's sweep, as the DAG names them.
+"""sweep.py SCENE.json [--steepest] [--extreme-speeds | --fastest] | --scene-seed: the impact cases of a scene's sweep, as the DAG names them.
 
 Prints one word per case, `v<velocity>_a<angle>` (numbers in %g form, e.g. v40_a60, v12.5_a90),
 velocities outer and angles inner in the scene's order: every `impact.velocities` × every
 `impact.angles_deg` (docs/scene.md). With --steepest only the cases at the largest angle (the normal
-impacts, θ = 90°, when the sweep has them: paper Fig. 5). With --scene-seed the scene's
+impacts, θ = 90°, when the sweep has them: paper Fig. 5). With --extreme-speeds only the cases at the
+smallest and the largest velocity (paper Figs 6–7, with --steepest), with --fastest only those at the
+largest velocity (paper Figs 8–11). With --scene-seed the scene's
 `assembly.seed` instead (the body whose results sit at the top of the results folder,
 docs/workflow.md "Seeds"). Exit 2 with a message naming the file
 and key when the sweep cannot be read; the tools validate the values themselves.
@@ -27,7 +29,7 @@ def numbers(impact, path, key):
 
 def main(argv):
     if len(argv) < 2 or argv[1].startswith("-"):
-        fail("usage: sweep.py SCENE.json [--steepest | --scene-seed]")
+        fail("usage: sweep.py SCENE.json [--steepest] [--extreme-speeds | --fastest] | --scene-seed")
     path = argv[1]
     scene = read_json(path, "the scene")
     impact = scene.get("impact") if isinstance(scene, dict) else None
@@ -43,6 +45,10 @@ def main(argv):
     angles = numbers(impact, path, "angles_deg")
     if "--steepest" in argv[2:]:
         angles = [max(angles)]
+    if "--extreme-speeds" in argv[2:]:
+        velocities = sorted({min(velocities), max(velocities)})
+    elif "--fastest" in argv[2:]:
+        velocities = [max(velocities)]
     print(" ".join(f"v{v:g}_a{a:g}" for v in velocities for a in angles))
 
 

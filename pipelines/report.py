@@ -21,7 +21,19 @@ import h5py
 from script_io import ScriptError, fail, main_guard, read_json, write_atomic
 
 PAPER = {"f_mat": 0.037, "w_min": 102.5, "psi": 0.27}
+# (name, caption[, note below the figure]); captions and notes are formatted with the sweep's slowest and fastest speed and steepest angle ({slow}, {fast},
+# {steep}: pipelines/sweep.py --extreme-speeds, --fastest, --steepest).
 FIGURES = [("fig05_failure_modes", "Fig. 5: broken bonds by failure mode against time, normal impacts"),
+           ("fig06_bond_breakage", "Figs 6–7: bonds of the mid-plane slice intact or broken at four times, "
+                                   "θ = {steep}° at v = {slow} and {fast} m/s",
+            "The normal impacts at the slowest and the fastest speed of the sweep ({slow} and {fast} m/s). Spheres "
+            "and bonds are drawn at their t = 0 positions; a bond is orange from its recorded break time on, so no "
+            "snapshots are needed. The percentage is of all bonds of the body."),
+           ("fig08_velocity_stress", "Figs 8–11: particle speed and bond stress ratio in the mid-plane slice, "
+                                     "v = {fast} m/s, every angle",
+            "The fastest speed of the sweep, one row per angle. Left: the slice at the end, coloured by |v|. "
+            "Right: its bonds at their t = 0 midpoints, intact ones coloured by stress/strength at the end, broken "
+            "ones grey."),
            ("fig13_damage_ratio", "Fig. 13: damage ratio (Eq. 17) against impact velocity"),
            ("fig17_size_distribution", "Fig. 17: cumulative mass fraction against D2/l0"),
            ("fig18_breakage_ratio", "Fig. 18: breakage ratio against impact velocity"),
@@ -274,14 +286,17 @@ def main(argv):
     lines += ["## Figures", ""]
     if several:
         lines += [f"Figs 13, 18, 19 and 20: each case's mean over the {len(seeds)} seeds with its 95 % interval, "
-                  f"every run as a grey point; Figs 5 and 17 show the body of seed {shown} (`{body_info[shown]['dir']}`).",
+                  f"every run as a grey point; Figs 5–11 and 17 show the body of seed {shown} (`{body_info[shown]['dir']}`).",
                   ""]
-    for name, caption in FIGURES:
+    speeds, angles = imp.get("velocities") or [0], imp.get("angles_deg") or [0]
+    for name, caption, *note in FIGURES:
+        sweep = {"slow": f"{min(speeds):g}", "fast": f"{max(speeds):g}", "steep": f"{max(angles):g}"}
+        caption, note = caption.format(**sweep), [n.format(**sweep) for n in note]
         png = os.path.join(results, "figures", name + ".png")
         if not os.path.exists(png):
             fail(f"{png}: missing")
         svg = f" ([SVG](figures/{name}.svg))" if os.path.exists(os.path.join(results, "figures", name + ".svg")) else ""
-        lines += [f"**{caption}**{svg}", "", f"![{caption}](figures/{name}.png)", ""]
+        lines += [f"**{caption}**{svg}", "", f"![{caption}](figures/{name}.png)", ""] + [n for x in note for n in (x, "")]
 
     commits = sorted({a.get("git_commit") for _, a in provenance if a.get("git_commit")})
     versions = {}

@@ -120,8 +120,8 @@ def main(argv):
     for needle in [scene_hash, f"{mc.get('f_mat', 0):.4g}", f"{n:,}", f"{m:,}"] + [f"`{c}`" for c in cases]:
         check(needle in report, f"report.md: lacks {needle}")
     figures = os.path.join(results, "figures")
-    for name in ("fig05_failure_modes", "fig13_damage_ratio", "fig17_size_distribution", "fig18_breakage_ratio",
-                 "fig19_damage_vs_breakage", "fig20_master_curve"):
+    for name in ("fig05_failure_modes", "fig06_bond_breakage", "fig08_velocity_stress", "fig13_damage_ratio",
+                 "fig17_size_distribution", "fig18_breakage_ratio", "fig19_damage_vs_breakage", "fig20_master_curve"):
         png = os.path.join(figures, name + ".png")
         check(os.path.exists(png) and open(png, "rb").read(8) == b"\x89PNG\r\n\x1a\n", f"{png}: missing or not a PNG")
         check(f"figures/{name}.png" in report, f"report.md: does not show {name}.png")

@@ -53,7 +53,7 @@ for f in ./$victim/impact.h5 ./$victim/fragments.h5 ./$victim/sizes.h5 ./$victim
   grep -qxF "$f" "$WORK/changed3" || fail "deleting $victim/impact.h5 did not remake $f"
 done
 outside=$(grep -v -e "^\./$victim/" -e '^\./master-curve\.' -e '^\./statistics\.json$' -e '^\./report\.md$' -e '^\./figures/' "$WORK/changed3";
-  grep -e '^\./figures/fig05' "$WORK/changed3")
+  grep -e '^\./figures/fig0[568]_' "$WORK/changed3")
 [ -z "$outside" ] || fail "deleting $victim/impact.h5 also remade: $outside"
 [ "$(grep -c 'bin/simulate ' "$WORK/run3.log")" = 1 ] || fail "deleting one impact.h5 ran simulate $(grep -c 'bin/simulate ' "$WORK/run3.log") times"
 

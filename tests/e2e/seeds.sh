@@ -155,7 +155,7 @@ make --no-print-directory -C "$SRC" -f Makefile.workflow SCENE=small SCENE_FILE=
 [ ! -e "$S/master-curve.json" ] || fail "the two-speed sweep has a master-curve.json"
 grep -q "needs at least 3" "$S/statistics.json" || fail "statistics.json does not give the fit's reason"
 grep -q "^\*\*No master curve:\*\* .*needs at least 3" "$S/report.md" || fail "report.md does not say why there is no master curve"
-for f in fig05_failure_modes fig13_damage_ratio fig17_size_distribution fig18_breakage_ratio fig19_damage_vs_breakage fig20_master_curve; do
+for f in fig05_failure_modes fig06_bond_breakage fig08_velocity_stress fig13_damage_ratio fig17_size_distribution fig18_breakage_ratio fig19_damage_vs_breakage fig20_master_curve; do
   [ -s "$S/figures/$f.png" ] && [ -s "$S/figures/$f.svg" ] || fail "the two-speed sweep lacks $f"
 done
 grep -q "No master curve" "$S/figures/fig20_master_curve.svg" || fail "Fig. 20 does not say why the curve is missing"

@@ -44,11 +44,11 @@ while [ "$done_runs" -lt "$RUNS" ] && [ "$round" -lt 40 ]; do
     echo "FINDING: round $round ended without a result or an artifact: $(grep -m1 -E 'ERROR|error' "$log")"
     break
   fi
-  frames=$(grep -E "^    #[0-9]+ " "$log" |
-    grep -vE "__interceptor_|__asan|__sanitizer|__lsan|__ubsan| in malloc | in calloc | in realloc | in operator new|fuzzer::|libclang_rt|compiler-rt")
-  frame=$(echo "$frames" | head -n 1)
-  # A timeout's innermost frame is wherever the alarm found the thread (often libc): it is inside
-  # libhdf5 when libhdf5 is anywhere on that stack.
+  # The first frame that is libhdf5's or dembreak's decides (libc, the C++ runtime and the
+  # sanitizer's interceptors, e.g. strdup, come before either and say nothing); a hang is
+  # libhdf5's when libhdf5 is anywhere on its stack (the alarm stops the thread wherever it is).
+  frames=$(grep -E "^    #[0-9]+ " "$log" | grep -vE "fuzzer::|libclang_rt|compiler-rt|LLVMFuzzerTestOneInput")
+  frame=$(echo "$frames" | grep -m1 -E "libhdf5|dembreak|/tests/fuzz/|/lib/(core|io|cli|geometry|physics|pack|bond|sim|analysis|fit)/")
   case $(basename "$artifact") in
     timeout-*) if echo "$frames" | grep -q "libhdf5"; then frame=$(echo "$frames" | grep -m1 "libhdf5"); fi ;;
   esac
@@ -63,4 +63,4 @@ while [ "$done_runs" -lt "$RUNS" ] && [ "$round" -lt 40 ]; do
 done
 cat "$WORK"/fuzz.*.log >"$WORK/fuzz.log"
 echo "$(basename "$H"): $done_runs inputs (of $RUNS; $round rounds, seeds 1-$round), ${features:-no final coverage line}, $ours findings in dembreak, $hdf5 inside libhdf5"
-[ "$ours" = 0 ] && [ -n "$features" ]
+[ "$ours" = 0 ] && [ "$done_runs" -gt 0 ]

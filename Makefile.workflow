@@ -96,7 +96,7 @@ asan: deps
 
 # libFuzzer smoke run of every reader harness (tests/fuzz; docs/testing.md, "Fuzzing"): a clang
 # ASan+UBSan build in build-fuzz/, then a fixed-seed run of each harness from its seeds (CTest
-# label fuzz; the same inputs every time).
+# label fuzz; nothing timed but a 5-s hang limit).
 fuzz-smoke: deps
 	JOBS=$(JOBS) scripts/fuzz-smoke
 

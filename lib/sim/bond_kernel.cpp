@@ -121,12 +121,12 @@ inline void end_loads9(double F0, double F1, double F2, double F3, double F4, do
 }
 }  // namespace
 
-BondEndLoads bond_end_loads(const BondState& s, std::size_t k) {
-  BondEndLoads L{};
-  if (s.alive[k] == 0.0) return L;
+ebpm::EndLoads bond_end_loads(const BondState& s, std::size_t k) {
+  if (s.alive[k] == 0.0) return {Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+  double g[3], h[3], q[3];
   end_loads9(s.fa0[k], s.fa1[k], s.fa2[k], s.ma0[k], s.ma1[k], s.ma2[k], s.mb1[k], s.mb2[k], s.fx0[k], s.fx1[k],
-             s.fx2[k], s.fy0[k], s.fy1[k], s.fy2[k], L.f, L.ma, L.mb);
-  return L;
+             s.fx2[k], s.fy0[k], s.fy1[k], s.fy2[k], g, h, q);
+  return {Vec3(g[0], g[1], g[2]), Vec3(h[0], h[1], h[2]), Vec3(-g[0], -g[1], -g[2]), Vec3(q[0], q[1], q[2])};
 }
 
 // One bond per lane; every store is a select, so the loops have no branch. See the header for why

@@ -65,11 +65,8 @@ struct BondState {
 BondState make_bond_state(const BondSet& bonds);
 
 /// The global end loads of bond k now (ebpm::end_loads of its frame and F; zero for a broken
-/// bond): on α the force f and moment ma, on β −f and mb. The same operations as the lanes'.
-struct BondEndLoads {
-  double f[3], ma[3], mb[3];
-};
-BondEndLoads bond_end_loads(const BondState& s, std::size_t k);
+/// bond), with the lanes' operations.
+ebpm::EndLoads bond_end_loads(const BondState& s, std::size_t k);
 
 /// One particle end's load that a range of bonds could not add to the sums itself (the particle's
 /// first bond lies in an earlier range, which adds to it at the same time): added by the caller

@@ -338,14 +338,10 @@ void Engine::resum_bond_loads(std::uint32_t p) {
   for (std::uint32_t e = bond_adj_start_[p]; e < bond_adj_start_[p + 1]; ++e) {
     const std::uint32_t b = bond_adj_[e] >> 1;
     if (bonds_.alive[b] == 0.0) continue;  // no load (adds +0: no change, see advance_bonds)
-    const BondEndLoads L = bond_end_loads(bonds_, b);
-    if (bond_adj_[e] & 1) {  // β: the force −F_α (exactly), the moment M_β
-      f -= Vec3(L.f[0], L.f[1], L.f[2]);
-      t += Vec3(L.mb[0], L.mb[1], L.mb[2]);
-    } else {
-      f += Vec3(L.f[0], L.f[1], L.f[2]);
-      t += Vec3(L.ma[0], L.ma[1], L.ma[2]);
-    }
+    const ebpm::EndLoads L = bond_end_loads(bonds_, b);
+    const bool beta = bond_adj_[e] & 1;  // β's force is −F_α exactly, and x + (−a) = x − a
+    f += beta ? L.force_b : L.force_a;
+    t += beta ? L.moment_b : L.moment_a;
   }
   bond_force_[p] = f;
   bond_torque_[p] = t;
@@ -361,39 +357,39 @@ void Engine::process_breaks() {
   // they left to the scalar path ratio +inf, so the one test finds both kinds.
   for (const auto& candidates : break_candidates_)
     for (const std::uint32_t b : candidates) {
-    if (!(std::abs(bonds_.spin[b]) < kLaneSpinLimit)) {
-      advance_bond_scalar(bonds_, b, x_, v_, w_, dt_);
-      ++scalar_bond_steps_;
-      resum.push_back(bonds_.a[b]);
-      resum.push_back(bonds_.b[b]);
-      if (!(bonds_.ratio[b] >= 1)) continue;
-    }
-    const FailureMode mode = ebpm::failure(ebpm::stresses(bonds_.stiffness[b], bonds_.load(b), bonds_.tension_bending),
-                                              bonds_.strength(b));
-    bonds_.set_broken(b);
-    any = true;
-    mode_[b] = static_cast<std::int8_t>(mode);
-    ++broken_[static_cast<int>(mode)];
-    break_time_[b] = t_new;
-    const std::uint32_t i = bonds_.a[b], j = bonds_.b[b];
-    // The energy the bond held when its load was last applied (mid-step: velocity Verlet applies
-    // F(t) for the first half-kick and, the bond being broken, no F(t+Δt) for the second):
-    // U(t) + ½ F(t)·Δu = U(t+Δt) − ½ F(t+Δt)·Δu. Booking U(t+Δt) instead leaves a first-order
-    // energy error at every break. It is lost; the contact the pair starts with (ξ_t = 0) keeps
-    // the elastic energy of its overlap (docs/physics.md "Energy bookkeeping").
-    const double break_energy = ebpm::strain_energy(bonds_.stiffness[b], bonds_.load(b)) - 0.5 * bonds_.half_work[b];
-    double contact_energy = 0;
-    const double overlap = r_[i] + r_[j] - (x_[j] - x_[i]).norm();
-    hm::Pair p = pp_;
-    p.R_star = r_[i] * r_[j] / (r_[i] + r_[j]);
-    if (overlap > 0) contact_energy = hm::normal_energy(p, overlap);
-    dissipated_bank_ += break_energy - contact_energy;
-    bonds_.set_load(b, Dof12{});
-    ci_.push_back(std::min(i, j));
-    cj_.push_back(std::max(i, j));
-    xi_.push_back(Vec3::Zero());
-    power_prev_.push_back(0.0);
-    st_prev_.push_back(overlap > 0 ? hm::tangential_stiffness(p, overlap) : 0.0);
+      if (!(std::abs(bonds_.spin[b]) < kLaneSpinLimit)) {
+        advance_bond_scalar(bonds_, b, x_, v_, w_, dt_);
+        ++scalar_bond_steps_;
+        resum.push_back(bonds_.a[b]);
+        resum.push_back(bonds_.b[b]);
+        if (!(bonds_.ratio[b] >= 1)) continue;
+      }
+      const FailureMode mode = ebpm::failure(ebpm::stresses(bonds_.stiffness[b], bonds_.load(b), bonds_.tension_bending),
+                                                bonds_.strength(b));
+      bonds_.set_broken(b);
+      any = true;
+      mode_[b] = static_cast<std::int8_t>(mode);
+      ++broken_[static_cast<int>(mode)];
+      break_time_[b] = t_new;
+      const std::uint32_t i = bonds_.a[b], j = bonds_.b[b];
+      // The energy the bond held when its load was last applied (mid-step: velocity Verlet applies
+      // F(t) for the first half-kick and, the bond being broken, no F(t+Δt) for the second):
+      // U(t) + ½ F(t)·Δu = U(t+Δt) − ½ F(t+Δt)·Δu. Booking U(t+Δt) instead leaves a first-order
+      // energy error at every break. It is lost; the contact the pair starts with (ξ_t = 0) keeps
+      // the elastic energy of its overlap (docs/physics.md "Energy bookkeeping").
+      const double break_energy = ebpm::strain_energy(bonds_.stiffness[b], bonds_.load(b)) - 0.5 * bonds_.half_work[b];
+      double contact_energy = 0;
+      const double overlap = r_[i] + r_[j] - (x_[j] - x_[i]).norm();
+      hm::Pair p = pp_;
+      p.R_star = r_[i] * r_[j] / (r_[i] + r_[j]);
+      if (overlap > 0) contact_energy = hm::normal_energy(p, overlap);
+      dissipated_bank_ += break_energy - contact_energy;
+      bonds_.set_load(b, Dof12{});
+      ci_.push_back(std::min(i, j));
+      cj_.push_back(std::max(i, j));
+      xi_.push_back(Vec3::Zero());
+      power_prev_.push_back(0.0);
+      st_prev_.push_back(overlap > 0 ? hm::tangential_stiffness(p, overlap) : 0.0);
     }
   // A bond on the scalar path added nothing in the kernel: its particles' sums are made again in
   // bond order with its new loads.

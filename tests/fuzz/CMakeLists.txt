@@ -5,7 +5,7 @@
 #    label unit);
 #  - -DDEMBREAK_FUZZ=ON (clang): fuzz_<name> is a libFuzzer binary, and CTest fuzz:<name> (label
 #    fuzz) runs it on a fixed number of inputs mutated from the seeds with the fixed seed 1
-#    (smoke.sh: repeatable, so fit for CI; smoke_runs_<name> below, each ≈ 10–30 s under ASan).
+#    (smoke.sh: nothing timed but a 5-s hang limit; fails only on a finding in dembreak; smoke_runs_<name> below, each ≈ 10–30 s under ASan).
 #    The search for new findings is scripts/fuzz-run.
 set(harnesses scene packing assembly impact fragments sizes psd master_curve)
 set(harness_libs_scene dembreak::core)

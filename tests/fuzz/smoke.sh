@@ -2,8 +2,10 @@
 # smoke.sh HARNESS SEEDS WORK [RUNS]: runs HARNESS (a libFuzzer binary) in-process on RUNS inputs
 # (default 2000) mutated from SEEDS, with fixed seeds and one thread. Nothing in it depends on the
 # clock (no -max_total_time, no fork mode, no corpus reload) and the harnesses' temporary names
-# have a fixed length, so the same binary and seeds fuzz the same inputs every time: a repeatable
-# check, fit for CI. Finding new bugs is the campaign's job (scripts/fuzz-run).
+# have a fixed length. Within one checkout the JSON readers' harnesses then fuzz the same inputs
+# every time; the HDF5 ones need not (the companion files' names hold the source folder, and a slow
+# input may or may not reach the 5-s hang limit), so the test fails only on a finding in dembreak.
+# Finding new bugs is the campaign's job (scripts/fuzz-run).
 #
 # In-process libFuzzer stops at its first finding. HDF5 1.10 crashes, leaks or hangs on some
 # corrupt metadata (tests/data/bad/libhdf5/README.md), so after a finding the run goes on from the

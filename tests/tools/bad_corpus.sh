@@ -34,44 +34,34 @@ while IFS=$'\t' read -r name tool args message; do
 done <"$BAD/manifest.tsv"
 
 # Fuzz findings in dembreak's readers (tests/data/bad/fuzz_<harness>_*, message in .expect).
-for f in "$BAD"/fuzz_assembly_*; do
+# finding FILE TOOL ARGS...: TOOL exits 2 with FILE.expect's message on stderr and writes nothing.
+finding() {
+  local f=$1 tool=$2
+  shift 2
+  timeout 60 "$BIN/$tool" "$@" >"$WORK/stdout" 2>"$WORK/stderr"
+  local rc=$?
+  [ "$rc" = 2 ] || fail "$(basename "$f"): $tool exit $rc, expected 2: $(head -c 300 "$WORK/stderr")"
+  grep -qF -- "$(cat "$f.expect")" "$WORK/stderr" || fail "$(basename "$f"): stderr lacks '$(cat "$f.expect")': $(head -c 300 "$WORK/stderr")"
+  [ -z "$(ls -A "$WORK/out")" ] || fail "$(basename "$f"): left $(ls -A "$WORK/out")"
+}
+for f in "$BAD"/fuzz_*; do
   case "$f" in *.expect) continue ;; esac
   ran=$((ran + 1))
   rm -rf "$WORK/out" && mkdir -p "$WORK/out"
-  timeout 60 "$BIN/simulate" "$SRC/data/scenes/tiny.json" "$f" --velocity 10 --angle 90 --end-time 1e-6 --threads 1 \
-    -o "$WORK/out/result" >"$WORK/stdout" 2>"$WORK/stderr"
-  rc=$?
-  [ "$rc" = 2 ] || fail "$(basename "$f"): simulate exit $rc, expected 2: $(head -c 300 "$WORK/stderr")"
-  grep -qF -- "$(cat "$f.expect")" "$WORK/stderr" || fail "$(basename "$f"): stderr lacks '$(cat "$f.expect")': $(head -c 300 "$WORK/stderr")"
-  [ -z "$(ls -A "$WORK/out")" ] || fail "$(basename "$f"): left $(ls -A "$WORK/out")"
-done
-
-for f in "$BAD"/fuzz_packing_*; do
-  case "$f" in *.expect) continue ;; esac
-  ran=$((ran + 1))
-  rm -rf "$WORK/out" && mkdir -p "$WORK/out"
-  timeout 60 "$BIN/bond" "$SRC/data/scenes/tiny.json" "$f" -o "$WORK/out/assembly.h5" >"$WORK/stdout" 2>"$WORK/stderr"
-  rc=$?
-  [ "$rc" = 2 ] || fail "$(basename "$f"): bond exit $rc, expected 2: $(head -c 300 "$WORK/stderr")"
-  grep -qF -- "$(cat "$f.expect")" "$WORK/stderr" || fail "$(basename "$f"): stderr lacks '$(cat "$f.expect")': $(head -c 300 "$WORK/stderr")"
-  [ -z "$(ls -A "$WORK/out")" ] || fail "$(basename "$f"): left $(ls -A "$WORK/out")"
-done
-
-# A scene finding is the scene file, then NUL-separated --set overrides (tests/fuzz/fuzz_scene.cpp).
-for f in "$BAD"/fuzz_scene_*; do
-  case "$f" in *.expect) continue ;; esac
-  ran=$((ran + 1))
-  rm -rf "$WORK/out" && mkdir -p "$WORK/out"
-  parts=()
-  readarray -d '' parts <"$f"
-  printf '%s' "${parts[0]}" >"$WORK/scene.json"
-  sets=()
-  for p in "${parts[@]:1}"; do sets+=(--set "$p"); done
-  timeout 60 "$BIN/pack" "$WORK/scene.json" "${sets[@]}" -o "$WORK/out/packing.h5" >"$WORK/stdout" 2>"$WORK/stderr"
-  rc=$?
-  [ "$rc" = 2 ] || fail "$(basename "$f"): pack exit $rc, expected 2: $(head -c 300 "$WORK/stderr")"
-  grep -qF -- "$(cat "$f.expect")" "$WORK/stderr" || fail "$(basename "$f"): stderr lacks '$(cat "$f.expect")': $(head -c 300 "$WORK/stderr")"
-  [ -z "$(ls -A "$WORK/out")" ] || fail "$(basename "$f"): left $(ls -A "$WORK/out")"
+  case $(basename "$f") in
+    fuzz_assembly_*)
+      finding "$f" simulate "$SRC/data/scenes/tiny.json" "$f" --velocity 10 --angle 90 --end-time 1e-6 --threads 1 \
+        -o "$WORK/out/result" ;;
+    fuzz_packing_*) finding "$f" bond "$SRC/data/scenes/tiny.json" "$f" -o "$WORK/out/assembly.h5" ;;
+    fuzz_scene_*)  # the scene file, then NUL-separated --set overrides (tests/fuzz/fuzz_scene.cpp)
+      parts=()
+      readarray -d '' parts <"$f"
+      printf '%s' "${parts[0]}" >"$WORK/scene.json"
+      sets=()
+      for p in "${parts[@]:1}"; do sets+=(--set "$p"); done
+      finding "$f" pack "$WORK/scene.json" "${sets[@]}" -o "$WORK/out/packing.h5" ;;
+    *) fail "$(basename "$f"): no tool for this harness's findings" ;;
+  esac
 done
 
 [ "$ran" -ge 60 ] || fail "only $ran cases in the corpus"

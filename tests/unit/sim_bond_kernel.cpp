@@ -141,9 +141,9 @@ TEST_P(BondKernelConvention, LanesEqualTheScalarEbpmFunctionsBitForBit) {
     ASSERT_TRUE(same3(sums.force[2 * k], fa) && same3(sums.torque[2 * k], ma)) << "bond " << k << ", α's end loads";
     ASSERT_TRUE(same3(sums.force[2 * k + 1], fb) && same3(sums.torque[2 * k + 1], mb)) << "bond " << k << ", β's";
     if (L.alive[k] != 0.0 && L.ratio[k] < 1) {
-      const BondEndLoads E = bond_end_loads(L, k);
-      ASSERT_TRUE(same3(Vec3(E.f[0], E.f[1], E.f[2]), R.force_a) && same3(Vec3(E.ma[0], E.ma[1], E.ma[2]), R.moment_a) &&
-                  same3(Vec3(E.mb[0], E.mb[1], E.mb[2]), R.moment_b))
+      const ebpm::EndLoads E = bond_end_loads(L, k);
+      ASSERT_TRUE(same3(E.force_a, R.force_a) && same3(E.moment_a, R.moment_a) && same3(E.force_b, R.force_b) &&
+                  same3(E.moment_b, R.moment_b))
           << "bond " << k << ": bond_end_loads";
     }
     compared += 4;

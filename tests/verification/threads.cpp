@@ -5,19 +5,15 @@
 // ends in the same bits: positions, velocities, spins, forces, bond state, energy series.
 #include <gtest/gtest.h>
 
-#include <cstring>
+#include <string>
 
 #include "sim/impact.hpp"
+#include "support/engine_compare.hpp"
 #include "support/test_scene.hpp"
 
 using namespace dembreak;
 
 namespace {
-template <class T>
-bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
-}
-
 Engine spinning_impact(int threads) {
   const Scene scene = test::paper_scene();
   const Assembly a = test::lattice_cluster(6, 9);
@@ -45,17 +41,7 @@ TEST(Threads, OneTwoAndThreeThreadsGiveTheSameBits) {
   for (int threads : {2, 3}) {
     Engine e = spinning_impact(threads);
     e.run();
-    EXPECT_EQ(e.steps(), one.steps());
-    EXPECT_TRUE(same_bits(e.position(), one.position())) << threads << " threads";
-    EXPECT_TRUE(same_bits(e.velocity(), one.velocity())) << threads << " threads";
-    EXPECT_TRUE(same_bits(e.angular_velocity(), one.angular_velocity())) << threads << " threads";
-    EXPECT_TRUE(same_bits(e.force(), one.force())) << threads << " threads";
-    EXPECT_TRUE(same_bits(e.torque(), one.torque())) << threads << " threads";
-    EXPECT_TRUE(same_bits(e.intact(), one.intact())) << threads << " threads";
-    EXPECT_TRUE(same_bits(e.failure_mode(), one.failure_mode())) << threads << " threads";
-    EXPECT_TRUE(same_bits(e.stress_ratio(), one.stress_ratio())) << threads << " threads";
-    ASSERT_EQ(e.energy().size(), one.energy().size());
-    for (std::size_t k = 0; k < e.energy().size(); ++k)
-      EXPECT_EQ(std::memcmp(&e.energy()[k], &one.energy()[k], sizeof(EnergySample)), 0) << "sample " << k;
+    SCOPED_TRACE(std::to_string(threads) + " threads");
+    test::expect_identical(e, one);
   }
 }

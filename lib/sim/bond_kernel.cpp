@@ -32,6 +32,31 @@ void BondState::set_load(std::size_t k, const Dof12& F) {
   mb2[k] = F[11];
 }
 
+namespace {
+/// Every per-bond array of s of doubles, the constants first: one list for building and reordering.
+std::vector<std::vector<double>*> double_fields(BondState& s) {
+  return {&s.inv_area, &s.radius_over_inertia, &s.axial, &s.torsional, &s.kb_a, &s.kb_b, &s.kb_c, &s.kb_d,
+          &s.s_tensile, &s.s_compressive, &s.s_shear, &s.inv_tensile, &s.inv_compressive, &s.inv_shear,
+          &s.fx0, &s.fx1, &s.fx2, &s.fy0, &s.fy1, &s.fy2, &s.fa0, &s.fa1, &s.fa2, &s.ma0, &s.ma1, &s.ma2,
+          &s.mb1, &s.mb2, &s.ratio, &s.half_work, &s.spin, &s.alive};
+}
+
+template <class T>
+void reorder(std::vector<T>& v, const std::vector<std::uint32_t>& order) {
+  std::vector<T> out(v.size());
+  for (std::size_t k = 0; k < order.size(); ++k) out[k] = v[order[k]];
+  v.swap(out);
+}
+}  // namespace
+
+void permute_bonds(BondState& s, const std::vector<std::uint32_t>& order) {
+  for (auto* v : double_fields(s)) reorder(*v, order);
+  reorder(s.a, order);
+  reorder(s.b, order);
+  reorder(s.intact, order);
+  reorder(s.stiffness, order);
+}
+
 BondState make_bond_state(const BondSet& bonds) {
   const std::size_t m = bonds.size();
   BondState s;
@@ -39,12 +64,7 @@ BondState make_bond_state(const BondSet& bonds) {
   s.b = bonds.b;
   s.stiffness = bonds.stiffness;
   s.tension_bending = bonds.tension_bending;
-  for (auto* v : {&s.inv_area, &s.radius_over_inertia, &s.axial, &s.torsional, &s.kb_a, &s.kb_b, &s.kb_c, &s.kb_d,
-                  &s.s_tensile, &s.s_compressive, &s.s_shear, &s.inv_tensile, &s.inv_compressive, &s.inv_shear,
-                  &s.fx0, &s.fx1, &s.fx2, &s.fy0, &s.fy1, &s.fy2})
-    v->resize(m);
-  for (auto* v : {&s.fa0, &s.fa1, &s.fa2, &s.ma0, &s.ma1, &s.ma2, &s.mb1, &s.mb2, &s.ratio, &s.half_work, &s.spin})
-    v->assign(m, 0.0);
+  for (auto* v : double_fields(s)) v->assign(m, 0.0);
   s.intact.assign(m, 1);
   s.alive.assign(m, 1.0);
   for (std::size_t k = 0; k < m; ++k) {

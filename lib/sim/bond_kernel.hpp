@@ -64,6 +64,10 @@ struct BondState {
 
 BondState make_bond_state(const BondSet& bonds);
 
+/// Reorders every per-bond array of s: new slot k holds what slot order[k] held (order a
+/// permutation of 0..size−1). The engine uses it to move broken bonds out of the kernel's range.
+void permute_bonds(BondState& s, const std::vector<std::uint32_t>& order);
+
 /// The global end loads of bond k now (ebpm::end_loads of its frame and F; zero for a broken
 /// bond), with the lanes' operations.
 ebpm::EndLoads bond_end_loads(const BondState& s, std::size_t k);

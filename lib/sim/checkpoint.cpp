@@ -39,7 +39,9 @@ auto bond_datasets(State& B, Times& break_time) {
 }  // namespace
 
 void Engine::save_state(H5Writer& out, const std::string& g) const {
-  const BondState& B = bonds_;
+  BondState by_bond = bonds_;  // in bond order, whatever compact_bonds has done to the slots
+  permute_bonds(by_bond, bond_slot_);
+  const BondState& B = by_bond;
   out.attr("step", step_);
   out.attr("time", time_);
   out.attr("time_step", dt_);
@@ -131,11 +133,16 @@ void Engine::load_state(const H5Reader& in, const std::string& g) {
     *v = in.read_vec3(g + "/particles/" + name, n);
   dissipated_ = in.read_f64(g + "/particles/dissipated", n);
   wall_work_ = in.read_f64(g + "/particles/wall_work", n);
+  restore_bond_order();
   BondState& B = bonds_;
   const auto bond_fields = bond_datasets(B, break_time_);
   for (const auto& [name, v] : bond_fields) *v = in.read_f64(g + "/bonds/" + name, m);
   B.intact = from_i64<std::uint8_t>(in.read_int(g + "/bonds/intact", m));
-  for (std::size_t b = 0; b < B.size(); ++b) B.alive[b] = B.intact[b] ? 1.0 : 0.0;
+  intact_ = B.intact;
+  for (std::size_t b = 0; b < B.size(); ++b) {
+    B.alive[b] = B.intact[b] ? 1.0 : 0.0;
+    dead_in_live_ += B.intact[b] ? 0 : 1;
+  }
   mode_ = from_i64<std::int8_t>(in.read_int(g + "/bonds/failure_mode", m));
   ci_ = from_i64<std::uint32_t>(in.read_int(g + "/contacts/i"));
   const auto c = static_cast<std::int64_t>(ci_.size());

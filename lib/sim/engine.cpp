@@ -19,17 +19,21 @@ using ebpm::Dof12;
 namespace {
 /// Per-particle lists (CSR) of the pairs (first[k], second[k]) a particle belongs to, in pair
 /// order: entry 2k for the first particle, 2k + 1 for the second.
+/// Per particle, the entries k × 2 + side of the pairs (first[k], second[k]), k < count (all when
+/// count is npos), in the order of k.
 void build_adjacency(std::size_t n, const std::vector<std::uint32_t>& first, const std::vector<std::uint32_t>& second,
-                     std::vector<std::uint32_t>& start, std::vector<std::uint32_t>& entries) {
+                     std::vector<std::uint32_t>& start, std::vector<std::uint32_t>& entries,
+                     std::size_t count = std::numeric_limits<std::size_t>::max()) {
+  count = std::min(count, first.size());
   start.assign(n + 1, 0);
-  for (std::size_t k = 0; k < first.size(); ++k) {
+  for (std::size_t k = 0; k < count; ++k) {
     ++start[first[k] + 1];
     ++start[second[k] + 1];
   }
   std::partial_sum(start.begin(), start.end(), start.begin());
-  entries.resize(2 * first.size());
+  entries.resize(2 * count);
   std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-  for (std::uint32_t k = 0; k < first.size(); ++k) {
+  for (std::uint32_t k = 0; k < count; ++k) {
     entries[fill[first[k]]++] = 2 * k;
     entries[fill[second[k]]++] = 2 * k + 1;
   }
@@ -130,28 +134,17 @@ Engine::Engine(const EngineConfig& config, const TimeStepBounds& bounds, Particl
   bond_length_ = std::move(bonds.length);
   mode_.assign(m, 0);
   break_time_.assign(m, std::numeric_limits<double>::quiet_NaN());
-  // Per-particle bond lists, in bond order: the fixed summation order of the gather.
-  build_adjacency(n, bonds_.a, bonds_.b, bond_adj_start_, bond_adj_);
+  intact_.assign(m, 1);
+  bond_id_.resize(m);
+  std::iota(bond_id_.begin(), bond_id_.end(), 0u);
+  bond_slot_ = bond_id_;
+  live_bonds_ = m;
   bond_force_.assign(n, Vec3::Zero());
   bond_torque_.assign(n, Vec3::Zero());
   bond_ranges_ = static_cast<std::ptrdiff_t>(m) >= run_.parallel_min ? static_cast<std::size_t>(std::max(1, run_.threads)) : 1;
   deferred_.resize(bond_ranges_);
   break_candidates_.resize(bond_ranges_);
-  bond_direct_.assign(m, 0);
-  {
-    auto range_of = [&](std::size_t b) {  // the range holding bond b
-      std::size_t r = 0;
-      while (r + 1 < bond_ranges_ && b >= bond_range_begin(r + 1)) ++r;
-      return r;
-    };
-    std::vector<std::size_t> first_range(n, 0);
-    for (std::size_t i = 0; i < n; ++i)
-      if (bond_adj_start_[i] < bond_adj_start_[i + 1]) first_range[i] = range_of(bond_adj_[bond_adj_start_[i]] >> 1);
-    for (std::size_t b = 0; b < m; ++b) {
-      const std::size_t r = range_of(b);
-      bond_direct_[b] = static_cast<std::uint8_t>((first_range[bonds_.a[b]] == r ? 1 : 0) | (first_range[bonds_.b[b]] == r ? 2 : 0));
-    }
-  }
+  layout_bonds();
 
   dt_ = config.time_step_factor * bounds_.critical();
   steps_planned_ = static_cast<std::int64_t>(std::ceil(run_.end_time / dt_ - 1e-9));
@@ -174,7 +167,59 @@ double Engine::wall_force(std::size_t k) const {
 }
 
 SnapshotView Engine::snapshot_view() const {
-  return SnapshotView{time_, step_, x_, v_, w_, r_, bond_pairs_, bonds_.intact, mode_, bonds_.ratio};
+  return SnapshotView{time_, step_, x_, v_, w_, r_, bond_pairs_, intact_, mode_, stress_ratio()};
+}
+
+const std::vector<double>& Engine::stress_ratio() const {
+  ratio_by_bond_.resize(bond_id_.size());
+  for (std::size_t k = 0; k < bond_id_.size(); ++k) ratio_by_bond_[bond_id_[k]] = bonds_.ratio[k];
+  return ratio_by_bond_;
+}
+
+void Engine::layout_bonds() {
+  // Per-particle bond lists in slot order, which is bond order among the live bonds: the fixed
+  // summation order of the bond sums.
+  const std::size_t n = x_.size(), m = live_bonds_;
+  build_adjacency(n, bonds_.a, bonds_.b, bond_adj_start_, bond_adj_, m);
+  bond_direct_.assign(m, 0);
+  auto range_of = [&](std::size_t b) {  // the range holding slot b
+    std::size_t r = 0;
+    while (r + 1 < bond_ranges_ && b >= bond_range_begin(r + 1)) ++r;
+    return r;
+  };
+  std::vector<std::size_t> first_range(n, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    if (bond_adj_start_[i] < bond_adj_start_[i + 1]) first_range[i] = range_of(bond_adj_[bond_adj_start_[i]] >> 1);
+  for (std::size_t b = 0; b < m; ++b) {
+    const std::size_t r = range_of(b);
+    bond_direct_[b] = static_cast<std::uint8_t>((first_range[bonds_.a[b]] == r ? 1 : 0) | (first_range[bonds_.b[b]] == r ? 2 : 0));
+  }
+}
+
+void Engine::compact_bonds() {
+  std::vector<std::uint32_t> order;  // new slot → old slot: the live ones, then the broken ones
+  order.reserve(bonds_.size());
+  for (std::uint32_t k = 0; k < bonds_.size(); ++k)
+    if (bonds_.alive[k] != 0.0) order.push_back(k);
+  live_bonds_ = order.size();
+  for (std::uint32_t k = 0; k < bonds_.size(); ++k)
+    if (bonds_.alive[k] == 0.0) order.push_back(k);
+  permute_bonds(bonds_, order);
+  std::vector<std::uint32_t> id(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) id[k] = bond_id_[order[k]];
+  bond_id_.swap(id);
+  for (std::uint32_t k = 0; k < bond_id_.size(); ++k) bond_slot_[bond_id_[k]] = k;
+  dead_in_live_ = 0;
+  layout_bonds();
+}
+
+void Engine::restore_bond_order() {
+  permute_bonds(bonds_, bond_slot_);  // slot b ← the slot that held bond b
+  std::iota(bond_id_.begin(), bond_id_.end(), 0u);
+  bond_slot_ = bond_id_;
+  live_bonds_ = bond_id_.size();
+  dead_in_live_ = 0;
+  layout_bonds();
 }
 
 void Engine::kick_drift() {
@@ -368,9 +413,12 @@ void Engine::process_breaks() {
                                                 bonds_.strength(b));
       bonds_.set_broken(b);
       any = true;
-      mode_[b] = static_cast<std::int8_t>(mode);
+      const std::uint32_t id = bond_id_[b];
+      intact_[id] = 0;
+      ++dead_in_live_;
+      mode_[id] = static_cast<std::int8_t>(mode);
       ++broken_[static_cast<int>(mode)];
-      break_time_[b] = t_new;
+      break_time_[id] = t_new;
       const std::uint32_t i = bonds_.a[b], j = bonds_.b[b];
       // The energy the bond held when its load was last applied (mid-step: velocity Verlet applies
       // F(t) for the first half-kick and, the bond being broken, no F(t+Δt) for the second):
@@ -581,6 +629,9 @@ void Engine::compute_forces(double increment_dt, bool kick) {
   if (terms_.bonds && increment_dt > 0) {
     bond_kernel();
     process_breaks();
+    // A broken bond costs the kernel as much as a live one: once the broken ones are 1/16 of its
+    // range, they are moved out of it (at most ~16 ln(1/(1 − D_r)) times in a run).
+    if (run_.compact_bonds && dead_in_live_ > 0 && 16 * dead_in_live_ >= live_bonds_) compact_bonds();
   }
   const bool f = terms_.pp_friction, r = terms_.pp_rolling;
   if (f && r) contact_kernel<true, true>(increment_dt);
@@ -598,7 +649,8 @@ void Engine::sample(bool check) {
   e.kinetic = deterministic_sum<double>(n, th, [&](std::size_t i) {
     return 0.5 * m_[i] * v_[i].squaredNorm() + 0.5 * inertia_[i] * w_[i].squaredNorm();
   });
-  e.bond = deterministic_sum<double>(bonds_.size(), th, [&](std::size_t b) {
+  e.bond = deterministic_sum<double>(bonds_.size(), th, [&](std::size_t id) {  // in bond order
+    const std::size_t b = bond_slot_[id];
     return bonds_.intact[b] ? ebpm::strain_energy(bonds_.stiffness[b], bonds_.load(b)) : 0.0;
   });
   e.contact = deterministic_sum<double>(energy_c_.size(), th, [&](std::size_t k) { return energy_c_[k]; }) +

@@ -43,6 +43,8 @@ struct RunOptions {
   double neighbor_skin = 0.25;  // Verlet skin as a fraction of the smallest radius
   std::ptrdiff_t parallel_min = 512;  // loops shorter than this run on one thread (a parallel
                                       // region costs more than it saves); results do not depend on it
+  bool compact_bonds = true;  // move broken bonds out of the bond kernel's range (Engine::compact_bonds);
+                              // results do not depend on it (off: for the test that says so)
 };
 
 /// The numbers the engine needs, copied from the scene (engine_config) so that an Engine never
@@ -139,10 +141,10 @@ class Engine {
   const std::vector<std::int64_t>& bond_pairs() const { return bond_pairs_; }
   const std::vector<double>& bond_radius() const { return bond_radius_; }
   const std::vector<double>& bond_length() const { return bond_length_; }
-  const std::vector<std::uint8_t>& intact() const { return bonds_.intact; }
+  const std::vector<std::uint8_t>& intact() const { return intact_; }
   const std::vector<std::int8_t>& failure_mode() const { return mode_; }
   const std::vector<double>& break_time() const { return break_time_; }
-  const std::vector<double>& stress_ratio() const { return bonds_.ratio; }
+  const std::vector<double>& stress_ratio() const;
   const std::vector<EnergySample>& energy() const { return ledger_.samples(); }
   const std::vector<HistorySample>& history() const { return history_; }
   std::int64_t broken(FailureMode mode) const { return broken_[static_cast<int>(mode)]; }
@@ -152,9 +154,12 @@ class Engine {
   /// Bond-steps done by the scalar path since this Engine was built (a spin beyond the lanes'
   /// series, kLaneSpinLimit; a diagnostic, not in a checkpoint).
   std::int64_t scalar_bond_steps() const { return scalar_bond_steps_; }
+  /// The bonds the bond kernel still runs over: all of them less those moved out broken (a
+  /// diagnostic of compact_bonds, not in a checkpoint).
+  std::size_t kernel_bonds() const { return live_bonds_; }
   /// The bond's end loads F = K u in local components (Eq. 6), for tests.
-  ebpm::Dof12 bond_load(std::size_t b) const { return bonds_.load(b); }
-  const ebpm::Stiffness& bond_stiffness(std::size_t b) const { return bonds_.stiffness[b]; }
+  ebpm::Dof12 bond_load(std::size_t b) const { return bonds_.load(bond_slot_[b]); }
+  const ebpm::Stiffness& bond_stiffness(std::size_t b) const { return bonds_.stiffness[bond_slot_[b]]; }
   /// Total force and torque on each particle at the current time.
   const Vec3Array& force() const { return f_; }
   const Vec3Array& torque() const { return t_; }
@@ -166,7 +171,15 @@ class Engine {
   void rebuild_pairs();
   void rebuild_wall_lists(double t);
   void rebuild_contact_adjacency();
-  std::size_t bond_range_begin(std::size_t r) const { return bonds_.size() * r / bond_ranges_; }
+  std::size_t bond_range_begin(std::size_t r) const { return live_bonds_ * r / bond_ranges_; }
+  /// The per-particle bond lists and the thread ranges over the kernel's slots [0, live_bonds_).
+  void layout_bonds();
+  /// Moves the broken bonds behind the live ones (a stable partition of the slots), so that the
+  /// kernel no longer runs over them. Changes no result: every sum over a particle's bonds, the
+  /// break order and the energy keep the bond order.
+  void compact_bonds();
+  /// The slots back in bond order (before a checkpoint is read into them).
+  void restore_bond_order();
   void bond_kernel();
   void process_breaks();
   /// The bond sums of particle p from scratch, from every bond's end loads in bond order (after a
@@ -199,13 +212,21 @@ class Engine {
   Vec3 gravity_ = Vec3::Zero();
   bool nonfinite_ = false;
 
-  // Bonds: the kernel's structure of arrays (sim/bond_kernel.hpp), in bond order.
+  // Bonds: the kernel's structure of arrays (sim/bond_kernel.hpp) in slots. The slots are the
+  // bonds in bond order until compact_bonds moves the broken ones behind the live ones (the
+  // relative order of the live ones kept); bond_id_ maps a slot to its bond, bond_slot_ back.
+  // Everything public and everything written is by bond.
   BondState bonds_;
+  std::vector<std::uint32_t> bond_id_, bond_slot_;
+  std::size_t live_bonds_ = 0;   // the kernel runs over slots [0, live_bonds_); the rest are broken
+  std::size_t dead_in_live_ = 0;  // broken bonds in [0, live_bonds_)
+  std::vector<std::uint8_t> intact_;  // by bond (/bonds/intact)
+  mutable std::vector<double> ratio_by_bond_;  // bonds_.ratio by bond, made when asked for
   std::vector<std::int64_t> bond_pairs_;
   std::vector<double> bond_radius_, bond_length_;
-  std::vector<std::int8_t> mode_;
-  std::vector<double> break_time_;
-  std::vector<std::uint32_t> bond_adj_start_, bond_adj_;  // per particle: bond index × 2 + side
+  std::vector<std::int8_t> mode_;     // by bond
+  std::vector<double> break_time_;    // by bond
+  std::vector<std::uint32_t> bond_adj_start_, bond_adj_;  // per particle: slot × 2 + side, slots < live_bonds_
   // The bonds' end loads summed per particle by the bond kernel (bond order), read and cleared by
   // the gather. The bonds are split into bond_ranges_ contiguous ranges (one per thread): an
   // end whose particle's first bond is in the same range is added there (bond_direct_), the others

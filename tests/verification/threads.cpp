@@ -2,7 +2,8 @@
 // hitting the plate at 40 m/s and 60°, with every fifth sphere spinning fast enough that its bonds
 // leave the SIMD lanes for the scalar path, run with 1, 2 and 3 threads (the bonds split into that
 // many ranges, each adding its end loads and deferring the ends of spheres an earlier range owns)
-// ends in the same bits: positions, velocities, spins, forces, bond state, energy series.
+// ends in the same bits: positions, velocities, spins, forces, bond state, energy series. So does
+// the same run with the broken bonds never moved out of the kernel's range (compact_bonds off).
 #include <gtest/gtest.h>
 
 #include <string>
@@ -14,7 +15,7 @@
 using namespace dembreak;
 
 namespace {
-Engine spinning_impact(int threads) {
+Engine spinning_impact(int threads, bool compact_bonds = true) {
   const Scene scene = test::paper_scene();
   const Assembly a = test::lattice_cluster(6, 9);
   ImpactSetup s;
@@ -23,6 +24,7 @@ Engine spinning_impact(int threads) {
   s.end_time = 4e-5;
   s.threads = threads;
   s.parallel_min = 1;  // every loop parallel, however short
+  s.compact_bonds = compact_bonds;
   ImpactModel model = make_impact(scene, a, s);
   // ~0.1 rad per step about any axis (Δt ≈ 3e-8 s): beyond the lanes' series (kLaneSpinLimit).
   for (std::size_t i = 0; i < model.particles.size(); i += 5) model.particles.angular_velocity[i] = Vec3(3e6, -3e6, 3e6);
@@ -43,5 +45,26 @@ TEST(Threads, OneTwoAndThreeThreadsGiveTheSameBits) {
     e.run();
     SCOPED_TRACE(std::to_string(threads) + " threads");
     test::expect_identical(e, one);
+  }
+}
+
+TEST(Threads, MovingBrokenBondsOutOfTheKernelChangesNoBit) {
+  // The layout of the kernel's slots is not physics: with and without compaction, on 1 and 3
+  // threads, the same bits, while compaction has moved most broken bonds out of the kernel.
+  for (int threads : {1, 3}) {
+    Engine plain = spinning_impact(threads, false);
+    plain.run();
+    Engine compacted = spinning_impact(threads, true);
+    compacted.run();
+    const auto broken = static_cast<std::size_t>(compacted.broken(FailureMode::tension) +
+                                                 compacted.broken(FailureMode::compression) +
+                                                 compacted.broken(FailureMode::shear));
+    const std::size_t bonds = compacted.bond_pairs().size() / 2;
+    ASSERT_GT(broken, bonds / 10);                              // enough breaks to compact several times
+    EXPECT_EQ(plain.kernel_bonds(), bonds);                     // off: the kernel ran over every bond
+    // on: the broken bonds left in the kernel's range are fewer than 1/16 of it
+    EXPECT_LT(16 * (compacted.kernel_bonds() - (bonds - broken)), compacted.kernel_bonds());
+    SCOPED_TRACE(std::to_string(threads) + " threads");
+    test::expect_identical(compacted, plain);
   }
 }

@@ -620,7 +620,10 @@ void Engine::gather_kick(bool kick, double increment_dt) {
       v_[i] += h * inv_m_[i] * f;
       w_[i] += h * inv_inertia_[i] * t;
     }
-    bad = bad || !(f.allFinite() && t.allFinite() && x_[i].allFinite() && v_[i].allFinite() && w_[i].allFinite());
+    // Non-finite state: 0·x is NaN exactly when x is ±inf or NaN, and a sum of ±0 is ±0 (15
+    // products and a sum that vectorise, where allFinite branches per component).
+    const Vec3 zero = 0.0 * f + 0.0 * t + 0.0 * x_[i] + 0.0 * v_[i] + 0.0 * w_[i];
+    bad = bad || !(zero.sum() == 0.0);
   }
   nonfinite_ = bad;
 }

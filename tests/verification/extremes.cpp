@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <numbers>
 
 #include "core/errors.hpp"
@@ -113,6 +114,33 @@ TEST(Extremes, TimeStepFactorAboveTheLimitAbortsNamingTheFactor) {
       EXPECT_NE(what.find("time-step factor " + num(xi) + " is at or above the measured stable limit (0.5-1 on the shipped scenes); try <= 0.3"), std::string::npos)
           << what;
       EXPECT_LT(e.steps(), e.steps_planned());  // it stopped early, not at the end with garbage
+    }
+  }
+}
+
+TEST(Extremes, ANonFiniteStateStopsTheRunAtTheFirstStep) {
+  // One sphere's velocity or spin made ±inf or NaN (the state of a diverging run): the run stops
+  // with a RunError that says so, at step 1, with the energy check unable to (tolerance 1e300).
+  const Scene scene = test::paper_scene(std::vector<std::string>{"numerics.energy_tolerance=1e300"});
+  const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
+  for (int which = 0; which < 4; ++which) {
+    ImpactModel model = make_impact(scene, small_cluster(), impact(10, 90, 1e-4));
+    Particles& p = model.particles;
+    const std::size_t i = p.size() / 2;
+    if (which == 0) p.velocity[i][0] = inf;
+    if (which == 1) p.velocity[i][2] = -inf;
+    if (which == 2) p.angular_velocity[i][1] = nan;
+    if (which == 3) p.angular_velocity[i][0] = inf;
+    const ImpactSetup setup = impact(10, 90, 1e-4);
+    Engine e(engine_config(scene, setup), model.bounds, std::move(model.particles), std::move(model.bonds),
+             std::move(model.walls));
+    try {
+      e.run();
+      ADD_FAILURE() << "case " << which << " ran to the end";
+    } catch (const RunError& err) {
+      EXPECT_NE(std::string(err.what()).find("a position, velocity or force is not finite"), std::string::npos)
+          << err.what();
+      EXPECT_EQ(e.steps(), 1) << "case " << which;
     }
   }
 }

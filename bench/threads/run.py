@@ -3,7 +3,8 @@
 
 For each condition (idle: the machine as it is; busy: one `yes > /dev/null` per core started by this
 script, at the script's own niceness, so it competes with simulate on equal terms) and each
-OMP_WAIT_POLICY (unset, passive, active), simulate runs the body (default: paper-80mm at 20 m/s
+OMP_WAIT_POLICY (unset, passive, active; or spin<N>: OMP_WAIT_POLICY unset and GOMP_SPINCOUNT=N, the
+iterations a waiting thread spins before it sleeps; simulate's own default is one of these), simulate runs the body (default: paper-80mm at 20 m/s
 normal) with --threads 1 and 2 at two step counts (default 100 and 400). The stepping wall time is
 the difference of the two (reading, set-up and writing cancel); the median over the repeats. The
 configurations of a repeat run in turn, so a change in the machine's load spreads over all of them.
@@ -52,11 +53,17 @@ def main(argv):
     p.add_argument("--steps", type=int, nargs=2, default=[100, 400], metavar=("SHORT", "LONG"))
     p.add_argument("--repeats", type=int, default=3)
     p.add_argument("--conditions", default="idle,busy", help="comma list of idle, busy [default: %(default)s]")
+    p.add_argument("--policies", default=",".join(POLICIES),
+                   help="comma list of unset, passive, active, spin<N> [default: %(default)s]")
     p.add_argument("--version", action="version", version=f"{PROG} (dembreak) 0.1.0")
     args = p.parse_args(argv[1:])
     conditions = args.conditions.split(",")
     if any(c not in ("idle", "busy") for c in conditions):
         fail(f"--conditions: expected idle and/or busy, got '{args.conditions}'")
+    policies = args.policies.split(",")
+    for pol in policies:
+        if pol not in POLICIES and not (pol.startswith("spin") and pol[4:].isdigit()):
+            fail(f"--policies: expected unset, passive, active or spin<N>, got '{pol}'")
     if not (0 < args.steps[0] < args.steps[1]):
         fail(f"--steps: need 0 < SHORT < LONG, got {args.steps}")
     simulate = os.path.abspath(args.simulate)
@@ -74,7 +81,7 @@ def main(argv):
     print(f"simulate: {simulate} ({version}); {cores} cores; steps {args.steps[0]} and {args.steps[1]}, "
           f"{args.repeats} repeats; niceness {os.nice(0)}")
     print(f"uptime at start: {subprocess.run(['uptime'], capture_output=True, text=True).stdout.strip()}")
-    configs = [(pol, t) for pol in POLICIES for t in (1, 2)]
+    configs = [(pol, t) for pol in policies for t in (1, 2)]
     results = {}
     for cond in conditions:
         hogs = []
@@ -87,9 +94,11 @@ def main(argv):
             for k in range(args.repeats):
                 for pol, t in configs:
                     env = dict(os.environ)
-                    env.pop("OMP_WAIT_POLICY", None)
-                    env.pop("OMP_NUM_THREADS", None)
-                    if pol != "unset":
+                    for var in ("OMP_WAIT_POLICY", "OMP_NUM_THREADS", "GOMP_SPINCOUNT"):
+                        env.pop(var, None)
+                    if pol.startswith("spin"):
+                        env["GOMP_SPINCOUNT"] = pol[4:]
+                    elif pol != "unset":
                         env["OMP_WAIT_POLICY"] = pol
                     w, c = [], []
                     for steps in args.steps:
@@ -110,9 +119,9 @@ def main(argv):
         print(f"\n{cond}{' (+%d x yes)' % cores if cond == 'busy' else ''}: stepping wall time of "
               f"{args.steps[1] - args.steps[0]} steps (median of {args.repeats}), CPU time beside it")
         for pol, t in configs:
-            print(f"  OMP_WAIT_POLICY={pol:<8} threads {t}: {med[(pol, t)]:6.2f} s wall, "
+            print(f"  {pol:<12} threads {t}: {med[(pol, t)]:6.2f} s wall, "
                   f"{statistics.median(cpus[(pol, t)]):6.2f} s CPU, {med[(pol, t)] / best:5.2f} x the best")
-        for pol in POLICIES:
+        for pol in policies:
             print(f"  speed-up 1 -> 2 threads, {pol}: {med[(pol, 1)] / med[(pol, 2)]:.2f}")
         results[cond] = med
     print(f"\nuptime at the end: {subprocess.run(['uptime'], capture_output=True, text=True).stdout.strip()}")

@@ -6,6 +6,7 @@
 // keep zero loads. The deferred ends of a split into ranges add up to the same sums bit for bit.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <iostream>
@@ -224,4 +225,33 @@ TEST(BondKernel, RangesWithDeferredEndsSumLikeOneRange) {
     ASSERT_TRUE(same3(parts.force[i], whole.force[i]) && same3(parts.torque[i], whole.torque[i])) << "sphere " << i;
   // The test must see non-trivial sums: every sphere has bonds on two sides.
   EXPECT_GT(whole.force[np / 2].norm(), 0.0);
+}
+
+TEST(BondKernel, PermuteBondsMovesEveryPerBondArray) {
+  // Slot k after the permutation holds what slot order[k] held, in every array the kernel and the
+  // engine read (listed here independently of permute_bonds' own list).
+  const Case c = make_case(37, 5, 2e-8, 1.0);
+  std::vector<std::uint32_t> order(c.state.size());
+  for (std::uint32_t k = 0; k < order.size(); ++k) order[k] = (k * 10 + 3) % 37;  // 10 is coprime to 37
+  BondState p = c.state;
+  permute_bonds(p, order);
+  const BondState& s = c.state;
+  using Col = std::vector<double> BondState::*;
+  for (Col col : {&BondState::inv_area, &BondState::radius_over_inertia, &BondState::axial, &BondState::torsional,
+                  &BondState::kb_a, &BondState::kb_b, &BondState::kb_c, &BondState::kb_d, &BondState::s_tensile,
+                  &BondState::s_compressive, &BondState::s_shear, &BondState::inv_tensile,
+                  &BondState::inv_compressive, &BondState::inv_shear, &BondState::fx0, &BondState::fx1,
+                  &BondState::fx2, &BondState::fy0, &BondState::fy1, &BondState::fy2, &BondState::fa0,
+                  &BondState::fa1, &BondState::fa2, &BondState::ma0, &BondState::ma1, &BondState::ma2,
+                  &BondState::mb1, &BondState::mb2, &BondState::ratio, &BondState::half_work, &BondState::spin,
+                  &BondState::alive})
+    for (std::size_t k = 0; k < order.size(); ++k) ASSERT_TRUE(same((p.*col)[k], (s.*col)[order[k]])) << k;
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    EXPECT_EQ(p.a[k], s.a[order[k]]);
+    EXPECT_EQ(p.b[k], s.b[order[k]]);
+    EXPECT_EQ(p.intact[k], s.intact[order[k]]);
+    EXPECT_TRUE(same(p.stiffness[k].length, s.stiffness[order[k]].length));
+    EXPECT_TRUE(same(p.stiffness[k].axial, s.stiffness[order[k]].axial));
+  }
+  EXPECT_GT(std::count(s.intact.begin(), s.intact.end(), 0), 0);  // broken bonds moved too
 }

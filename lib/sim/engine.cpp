@@ -677,6 +677,9 @@ void Engine::sample(bool check) {
 }
 
 void Engine::step() {
+  // A non-finite state is caught at the end of the step that made it; this catches one the run
+  // started from (the set-up's forces), before the drift moves it into the cell list.
+  if (nonfinite_) abort_.non_finite(step_, time_);
   kick_drift();
   update_neighbor_lists(false, time_ + dt_);
   force_time_ = static_cast<double>(step_ + 1) * dt_;

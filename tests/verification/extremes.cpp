@@ -118,9 +118,10 @@ TEST(Extremes, TimeStepFactorAboveTheLimitAbortsNamingTheFactor) {
   }
 }
 
-TEST(Extremes, ANonFiniteStateStopsTheRunAtTheFirstStep) {
+TEST(Extremes, ANonFiniteStateStopsTheRunBeforeItMoves) {
   // One sphere's velocity or spin made ±inf or NaN (the state of a diverging run): the run stops
-  // with a RunError that says so, at step 1, with the energy check unable to (tolerance 1e300).
+  // with a RunError that says so before the first step moves anything (a non-finite position in
+  // the cell list would be undefined behaviour), with the energy check unable to (tolerance 1e300).
   const Scene scene = test::paper_scene(std::vector<std::string>{"numerics.energy_tolerance=1e300"});
   const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
   for (int which = 0; which < 4; ++which) {
@@ -140,7 +141,7 @@ TEST(Extremes, ANonFiniteStateStopsTheRunAtTheFirstStep) {
     } catch (const RunError& err) {
       EXPECT_NE(std::string(err.what()).find("a position, velocity or force is not finite"), std::string::npos)
           << err.what();
-      EXPECT_EQ(e.steps(), 1) << "case " << which;
+      EXPECT_EQ(e.steps(), 0) << "case " << which;
     }
   }
 }

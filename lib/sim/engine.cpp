@@ -17,10 +17,8 @@ namespace dembreak {
 using ebpm::Dof12;
 
 namespace {
-/// Per-particle lists (CSR) of the pairs (first[k], second[k]) a particle belongs to, in pair
-/// order: entry 2k for the first particle, 2k + 1 for the second.
-/// Per particle, the entries k × 2 + side of the pairs (first[k], second[k]), k < count (all when
-/// count is npos), in the order of k.
+/// Per-particle lists (CSR) of the pairs (first[k], second[k]), k < count (all by default), a
+/// particle belongs to, in pair order: entry 2k for the first particle, 2k + 1 for the second.
 void build_adjacency(std::size_t n, const std::vector<std::uint32_t>& first, const std::vector<std::uint32_t>& second,
                      std::vector<std::uint32_t>& start, std::vector<std::uint32_t>& entries,
                      std::size_t count = std::numeric_limits<std::size_t>::max()) {
@@ -204,20 +202,20 @@ void Engine::compact_bonds() {
   live_bonds_ = order.size();
   for (std::uint32_t k = 0; k < bonds_.size(); ++k)
     if (bonds_.alive[k] == 0.0) order.push_back(k);
+  reslot(order);
+}
+
+void Engine::restore_bond_order() {
+  live_bonds_ = bonds_.size();
+  reslot(std::vector<std::uint32_t>(bond_slot_));  // slot b ← the slot that held bond b
+}
+
+void Engine::reslot(const std::vector<std::uint32_t>& order) {
   permute_bonds(bonds_, order);
   std::vector<std::uint32_t> id(order.size());
   for (std::size_t k = 0; k < order.size(); ++k) id[k] = bond_id_[order[k]];
   bond_id_.swap(id);
   for (std::uint32_t k = 0; k < bond_id_.size(); ++k) bond_slot_[bond_id_[k]] = k;
-  dead_in_live_ = 0;
-  layout_bonds();
-}
-
-void Engine::restore_bond_order() {
-  permute_bonds(bonds_, bond_slot_);  // slot b ← the slot that held bond b
-  std::iota(bond_id_.begin(), bond_id_.end(), 0u);
-  bond_slot_ = bond_id_;
-  live_bonds_ = bond_id_.size();
   dead_in_live_ = 0;
   layout_bonds();
 }

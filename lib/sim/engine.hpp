@@ -180,6 +180,8 @@ class Engine {
   void compact_bonds();
   /// The slots back in bond order (before a checkpoint is read into them).
   void restore_bond_order();
+  /// New slot k ← old slot order[k] in the bond state and the slot ↔ bond maps; then the lists.
+  void reslot(const std::vector<std::uint32_t>& order);
   void bond_kernel();
   void process_breaks();
   /// The bond sums of particle p from scratch, from every bond's end loads in bond order (after a

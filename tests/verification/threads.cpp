@@ -50,20 +50,26 @@ TEST(Threads, OneTwoAndThreeThreadsGiveTheSameBits) {
 
 TEST(Threads, MovingBrokenBondsOutOfTheKernelChangesNoBit) {
   // The layout of the kernel's slots is not physics: with and without compaction, on 1 and 3
-  // threads, the same bits, while compaction has moved most broken bonds out of the kernel.
+  // threads, the same bits. After every step of the compacted run the broken bonds left in the
+  // kernel's range are fewer than 1/16 of it (or none), and compaction has run while bonds were
+  // still live.
   for (int threads : {1, 3}) {
     Engine plain = spinning_impact(threads, false);
     plain.run();
     Engine compacted = spinning_impact(threads, true);
-    compacted.run();
-    const auto broken = static_cast<std::size_t>(compacted.broken(FailureMode::tension) +
-                                                 compacted.broken(FailureMode::compression) +
-                                                 compacted.broken(FailureMode::shear));
     const std::size_t bonds = compacted.bond_pairs().size() / 2;
-    ASSERT_GT(broken, bonds / 10);                              // enough breaks to compact several times
-    EXPECT_EQ(plain.kernel_bonds(), bonds);                     // off: the kernel ran over every bond
-    // on: the broken bonds left in the kernel's range are fewer than 1/16 of it
-    EXPECT_LE(16 * (compacted.kernel_bonds() - (bonds - broken)), compacted.kernel_bonds());
+    bool compacted_with_live_bonds = false;
+    while (compacted.steps() < compacted.steps_planned()) {
+      compacted.step();
+      const auto broken = static_cast<std::size_t>(compacted.broken(FailureMode::tension) +
+                                                   compacted.broken(FailureMode::compression) +
+                                                   compacted.broken(FailureMode::shear));
+      const std::size_t live = compacted.kernel_bonds(), broken_in_kernel = broken - (bonds - live);
+      ASSERT_TRUE(broken_in_kernel == 0 || 16 * broken_in_kernel < live) << broken_in_kernel << " of " << live;
+      compacted_with_live_bonds = compacted_with_live_bonds || (live < bonds && live > 0);
+    }
+    EXPECT_TRUE(compacted_with_live_bonds);
+    EXPECT_EQ(plain.kernel_bonds(), bonds);  // off: the kernel ran over every bond
     SCOPED_TRACE(std::to_string(threads) + " threads");
     test::expect_identical(compacted, plain);
   }

@@ -39,21 +39,36 @@ AtomicFile::AtomicFile(std::string target) : target_(std::move(target)) {
 }
 
 AtomicFile::~AtomicFile() {
-  if (!committed_) std::remove(temp_.c_str());
+  if (fd_ >= 0) ::close(fd_);  // an unnamed file vanishes with its last descriptor
+  if (!committed_) std::remove(temp_.c_str());  // also a file another program wrote at temp_path()
+}
+
+void AtomicFile::discard() {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+  if (named_) std::remove(temp_.c_str());
+  named_ = false;
 }
 
 void AtomicFile::write(std::string_view bytes) {
-  const int fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw RunError(target_ + ": cannot create " + temp_ + ": " + std::strerror(errno));
+  discard();
+  // An unnamed file in the target's folder (O_TMPFILE, Linux >= 3.11 on ext4, xfs, btrfs, tmpfs):
+  // a kill during the write or the sync leaves nothing on disk, not even a temporary name. Where
+  // the file system cannot, a named temporary file.
+  fd_ = ::open(folder_of(target_).c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0644);
+  if (fd_ < 0) {
+    fd_ = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw RunError(target_ + ": cannot create " + temp_ + ": " + std::strerror(errno));
+    named_ = true;
+  }
   auto fail = [&](const char* what) {
     const int err = errno;
-    ::close(fd);
-    std::remove(temp_.c_str());
+    discard();
     throw RunError(target_ + ": " + what + ": " + std::strerror(err));
   };
   std::size_t done = 0;
   while (done < bytes.size()) {
-    const ::ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    const ::ssize_t n = ::write(fd_, bytes.data() + done, bytes.size() - done);
     if (n < 0 && errno == EINTR) continue;
     if (n < 0) fail("write failed");
     if (n == 0) {  // cannot happen for a regular file; do not loop forever if it does
@@ -63,15 +78,35 @@ void AtomicFile::write(std::string_view bytes) {
     done += static_cast<std::size_t>(n);
   }
   // On disk before the rename, so that the final name never points at missing data after a crash.
-  if (::fsync(fd) != 0 && errno != EINVAL && errno != EROFS) fail("sync failed");
-  if (::close(fd) != 0) {
-    const int err = errno;
-    std::remove(temp_.c_str());
-    throw RunError(target_ + ": close failed: " + std::strerror(err));
+  if (::fsync(fd_) != 0 && errno != EINVAL && errno != EROFS) fail("sync failed");
+  if (named_) {
+    const int rc = ::close(fd_);
+    fd_ = -1;
+    if (rc != 0) fail("close failed");
   }
 }
 
 void AtomicFile::commit() {
+  if (fd_ >= 0 && !named_) {
+    // The unnamed file gets its temporary name only now, a moment before the rename. linkat by
+    // /proc/self/fd needs no privilege; AT_EMPTY_PATH is the fallback where /proc is missing.
+    std::remove(temp_.c_str());  // a leftover of an earlier process with this pid
+    const std::string proc = "/proc/self/fd/" + std::to_string(fd_);
+    if (::linkat(AT_FDCWD, proc.c_str(), AT_FDCWD, temp_.c_str(), AT_SYMLINK_FOLLOW) != 0 &&
+        ::linkat(fd_, "", AT_FDCWD, temp_.c_str(), AT_EMPTY_PATH) != 0) {
+      const int err = errno;
+      discard();
+      throw RunError(target_ + ": cannot name " + temp_ + ": " + std::strerror(err));
+    }
+    named_ = true;
+    const int rc = ::close(fd_);
+    fd_ = -1;
+    if (rc != 0) {
+      const int err = errno;
+      discard();
+      throw RunError(target_ + ": close failed: " + std::strerror(err));
+    }
+  }
   if (std::rename(temp_.c_str(), target_.c_str()) != 0)
     throw RunError(target_ + ": cannot rename " + temp_ + " into place: " + std::strerror(errno));
   committed_ = true;

@@ -1,7 +1,9 @@
 #pragma once
-// Outputs are written to a temporary name beside the target and renamed into place only on
-// success (docs/file-formats.md, "Atomic outputs"), so a killed or failed tool never leaves a
-// half-written file that make would take as done.
+// Outputs are written to an unnamed file in the target's folder (O_TMPFILE), named
+// `<target>.tmp.<pid>` and renamed into place only on success (docs/file-formats.md), so a killed
+// or failed tool never leaves a half-written file that make would take as done, and a kill during
+// the write leaves no temporary file either. Where the file system has no O_TMPFILE the file is
+// named from the start.
 #include <string>
 #include <string_view>
 
@@ -9,26 +11,33 @@ namespace dembreak {
 
 class AtomicFile {
  public:
-  /// Reserves `<target>.tmp.<pid>` in the target's folder. Throws InputError when the folder
-  /// does not exist.
+  /// Reserves `<target>.tmp.<pid>` in the target's folder (nothing is created yet). Throws
+  /// InputError when the folder does not exist.
   explicit AtomicFile(std::string target);
   ~AtomicFile();  // removes the temporary file unless committed
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
 
+  /// The temporary name, for a writer that creates the file itself (a plotting program); such a
+  /// file is renamed by commit() without write().
   const std::string& temp_path() const { return temp_; }
   const std::string& target() const { return target_; }
-  /// Writes `bytes` to the temporary file (replacing it) and syncs it to disk. Throws RunError
-  /// naming the target and the system's reason (e.g. "No space left on device"); the temporary
-  /// file is then removed.
+  /// Writes `bytes` to a new temporary file (replacing an earlier one) and syncs it to disk.
+  /// Throws RunError naming the target and the system's reason (e.g. "No space left on
+  /// device"); the temporary file is then removed.
   void write(std::string_view bytes);
-  /// Renames the temporary file onto the target. Throws RunError on failure.
+  /// Names the written file `temp_path()` and renames it onto the target. Throws RunError.
   void commit();
+  /// True while the written bytes are in a file without a name (O_TMPFILE).
+  bool unnamed() const { return fd_ >= 0 && !named_; }
 
  private:
   std::string target_;
   std::string temp_;
+  int fd_ = -1;          // the written file while it is open
+  bool named_ = false;   // the written file has the name temp_
   bool committed_ = false;
+  void discard();        // closes and removes the written file
 };
 
 /// Writes `text` to `path` atomically.

@@ -327,6 +327,10 @@ void Engine::rebuild_contact_adjacency() {
   cf_.assign(c, Vec3::Zero());
   cti_.assign(c, Vec3::Zero());
   ctj_.assign(c, Vec3::Zero());
+  if (terms_.pp_rolling) {
+    crolli_.assign(c, Vec3::Zero());
+    crollj_.assign(c, Vec3::Zero());
+  }
   build_adjacency(n, ci_, cj_, c_adj_start_, c_adj_);
 }
 
@@ -460,6 +464,7 @@ void Engine::contact_kernel(double increment_dt) {
       cf_[k].setZero();
       cti_[k].setZero();
       ctj_[k].setZero();
+      if constexpr (Rolling) crolli_[k] = crollj_[k] = Vec3::Zero();
       continue;
     }
     hm::Pair p = pp_;
@@ -497,9 +502,10 @@ void Engine::contact_kernel(double increment_dt) {
     if constexpr (Rolling) {
       const Vec3 ri = hm::rolling_torque(p.rolling_friction, N.total, li, wi, inertia_[i], dt);
       const Vec3 rj = hm::rolling_torque(p.rolling_friction, N.total, lj, wj, inertia_[j], dt);
-      e.power -= ri.dot(wi) + rj.dot(wj);
       ti += ri;
       tj += rj;
+      crolli_[k] = ri;  // its work is booked per particle in gather_kick
+      crollj_[k] = rj;
     }
     // Dissipation over the step: trapezoidal in the dissipation rate, plus the spring losses.
     diss_c_[k] = e.loss + 0.5 * (power_prev_[k] + e.power) * increment_dt;
@@ -512,7 +518,7 @@ void Engine::contact_kernel(double increment_dt) {
 }
 
 template <bool Friction, bool Rolling>
-void Engine::wall_contact(std::size_t w, std::size_t i, double increment_dt, Vec3& f, Vec3& t) {
+void Engine::wall_contact(std::size_t w, std::size_t i, double increment_dt, Vec3& f, Vec3& t, Vec3& roll) {
   // The wall is the second body: n̂ = −normal from the sphere to the wall, R* = r, m* = m.
   const PlanarWall& wall = walls_[w];
   const std::size_t s = w * x_.size() + i;
@@ -563,8 +569,8 @@ void Engine::wall_contact(std::size_t w, std::size_t i, double increment_dt, Vec
   }
   if constexpr (Rolling) {
     const Vec3 rt = hm::rolling_torque(p.rolling_friction, N.total, l, wi, inertia_[i], dt_);
-    e.power -= rt.dot(wi);
     t += rt;
+    roll += rt;
   }
   f -= force;
   dissipated_[i] += e.loss + 0.5 * (wall_power_prev_[s] + e.power) * increment_dt;
@@ -581,7 +587,8 @@ void Engine::wall_contact(std::size_t w, std::size_t i, double increment_dt, Vec
 void Engine::gather_kick(bool kick, double increment_dt) {
   const double h = 0.5 * dt_;
   const auto n = static_cast<std::ptrdiff_t>(x_.size());
-  const bool pf = terms_.pw_friction, pr = terms_.pw_rolling;
+  const bool pf = terms_.pw_friction, pr = terms_.pw_rolling, pp_rolling = terms_.pp_rolling;
+  const bool rolling = pr || pp_rolling;
   const std::size_t walls = walls_.size(), np = x_.size();
   bool bad = false;
 #pragma omp parallel for schedule(static) num_threads(run_.threads) reduction(|| : bad) if (n >= run_.parallel_min)
@@ -591,14 +598,17 @@ void Engine::gather_kick(bool kick, double increment_dt) {
     bond_force_[i].setZero();
     bond_torque_[i].setZero();
     double diss = 0;
+    Vec3 roll = Vec3::Zero();  // the rolling-friction torques on i
     for (std::uint32_t e = c_adj_start_[i]; e < c_adj_start_[i + 1]; ++e) {
       const std::uint32_t k = c_adj_[e] >> 1;
       if (c_adj_[e] & 1) {
         f += cf_[k];
         t += ctj_[k];
+        if (pp_rolling) roll += crollj_[k];
       } else {
         f -= cf_[k];
         t += cti_[k];
+        if (pp_rolling) roll += crolli_[k];
       }
       diss += diss_c_[k];
     }
@@ -606,17 +616,30 @@ void Engine::gather_kick(bool kick, double increment_dt) {
     const auto p = static_cast<std::size_t>(i);
     for (std::size_t wl = 0; wl < walls; ++wl) {
       if (!near_wall_[wl * np + p]) continue;
-      if (pf && pr) wall_contact<true, true>(wl, p, increment_dt, f, t);
-      else if (pf) wall_contact<true, false>(wl, p, increment_dt, f, t);
-      else if (pr) wall_contact<false, true>(wl, p, increment_dt, f, t);
-      else wall_contact<false, false>(wl, p, increment_dt, f, t);
+      if (pf && pr) wall_contact<true, true>(wl, p, increment_dt, f, t, roll);
+      else if (pf) wall_contact<true, false>(wl, p, increment_dt, f, t, roll);
+      else if (pr) wall_contact<false, true>(wl, p, increment_dt, f, t, roll);
+      else wall_contact<false, false>(wl, p, increment_dt, f, t, roll);
     }
     f += m_[i] * gravity_;
     f_[i] = f;
     t_[i] = t;
+    const Vec3 w_before = w_[i];
     if (kick) {
       v_[i] += h * inv_m_[i] * f;
       w_[i] += h * inv_inertia_[i] * t;
+    }
+    if (rolling) {
+      // The rolling torques' work, exactly as velocity Verlet applies them: a half kick by the
+      // total torque T takes ω to ω + (h/I)T, and a torque τ in it does h τ·(ω_before + ω_after)/2.
+      // Booked here for both half kicks that use T(t+Δt): this step's (when kick) and the next
+      // step's first. (A trapezoid in −τ·ω with ω predicted from the previous step's T was off by
+      // h²τ·ΔT/I per step; at a platen, where τ flips with ω every step, that is first order: 16 %
+      // of the platen work by strain 0.015 at ξ 0.1, docs/physics.md "Energy bookkeeping".)
+      const Vec3 w_next = w_[i] + h * inv_inertia_[i] * t;
+      double work = 0.5 * h * roll.dot(w_[i] + w_next);
+      if (kick) work += 0.5 * h * roll.dot(w_before + w_[i]);
+      dissipated_[i] -= work;
     }
     // Non-finite state: 0·x is NaN exactly when x is ±inf or NaN, and a sum of ±0 is ±0 (15
     // products and a sum that vectorise, where allFinite branches per component).

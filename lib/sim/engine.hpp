@@ -191,7 +191,7 @@ class Engine {
   void contact_kernel(double increment_dt);
   void gather_kick(bool kick, double increment_dt);
   template <bool Friction, bool Rolling>
-  void wall_contact(std::size_t w, std::size_t p, double increment_dt, Vec3& f, Vec3& t);
+  void wall_contact(std::size_t w, std::size_t p, double increment_dt, Vec3& f, Vec3& t, Vec3& roll);
   double wall_distance(std::size_t w, std::size_t p, double t) const;
   void compute_forces(double increment_dt, bool kick);
   void sample(bool check);
@@ -248,6 +248,7 @@ class Engine {
   std::vector<Vec3> xi_;
   std::vector<double> st_prev_, power_prev_, energy_c_, diss_c_;
   std::vector<Vec3> cf_, cti_, ctj_;  // force on j, torques on i and j
+  std::vector<Vec3> crolli_, crollj_;  // the rolling-friction parts of cti_, ctj_ (for its work)
   std::vector<std::uint32_t> c_adj_start_, c_adj_;
   CellList cells_;
   Vec3Array x_ref_;

@@ -3,7 +3,8 @@
 // checked against independent numbers: the platen approach against the ramp-then-constant
 // kinematics, the sampling grid, the platen gap against the packing's extent, the force balance of
 // the two platens at the peak (quasi-static: within 5 %), the stop on the force drop, the energy
-// balance with the platens' work booked; and the Brazilian set-up's rotation of the axis onto x.
+// balance with the platens' work booked, and its order in the time step with rolling friction; and
+// the Brazilian set-up's rotation of the axis onto x.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -54,6 +55,7 @@ struct TestRun {
   Vec3Array initial;
   std::vector<double> radius;
   double gap = 0, max_energy_error = 0, work = 0, time_step = 0;
+  double final_balance = 0;  // |E_total(end) − E_total(0)| / work(end)
   std::string stop;
 };
 
@@ -77,6 +79,8 @@ TestRun run(const std::vector<std::string>& overrides, const std::string& name) 
   r.time_step = *in.attr_f64("time_step");
   r.stop = *in.attr_string("stop_reason");
   r.work = in.read_f64("/energy/work").back();
+  const auto total = in.read_f64("/energy/total");
+  r.final_balance = std::abs(total.back() - total.front()) / r.work;
   return r;
 }
 
@@ -144,4 +148,33 @@ TEST(LoadingCylinder, BrazilianTurnsTheAxisOntoX) {
   EXPECT_DOUBLE_EQ(b.gap, hi - lo);  // the packing's extent across a diameter
   EXPECT_LE(b.gap, load_scene(scene_file).assembly.diameter);
   EXPECT_GT(b.report.peak_force, 0);
+}
+
+// The energy balance is second order in Δt with rolling friction. At a platen the rolling torque
+// flips with ω nearly every step; a trapezoid in −τ·ω with ω predicted from the previous step's
+// torque booked its work to first order (measured on this test: error 0.012 at ξ 0.1, 0.0054 at
+// ξ 0.05, ratio 2.2). Booked as velocity Verlet applies it (engine gather_kick), the error falls
+// 4× when Δt halves. Unbreakable bonds, so that the two runs differ only in Δt.
+TEST(LoadingCylinder, RollingFrictionWorkIsBookedToSecondOrder) {
+  const std::vector<std::string> base = {"loading.type=brazilian", "loading.max_strain=0.01", "bond.tensile_strength=6e9",
+                                         "bond.shear_strength=6e9", "bond.compressive_strength=3e10"};
+  auto with = [&](std::vector<std::string> extra) {
+    extra.insert(extra.begin(), base.begin(), base.end());
+    return extra;
+  };
+  const TestRun coarse = run(with({"numerics.time_step_factor=0.1"}), "rolling-coarse");
+  const TestRun fine = run(with({"numerics.time_step_factor=0.05"}), "rolling-fine");
+  EXPECT_EQ(coarse.report.broken_tension + coarse.report.broken_compression + coarse.report.broken_shear, 0);
+  EXPECT_GT(coarse.work, 0);
+  // Second order: 4× (measured 4.4); first order would be 2×. The bound sits between.
+  EXPECT_GT(coarse.max_energy_error / fine.max_energy_error, 3.0) << coarse.max_energy_error << " vs " << fine.max_energy_error;
+  // 10× below the first-order booking's 0.012 at ξ 0.1 (measured 6.2e-4).
+  EXPECT_LT(coarse.max_energy_error, 1.2e-3);
+  // Without rolling friction nothing is first order to begin with: at the end the balance holds
+  // to 1e-7 of the work (measured 3e-9; its largest relative error, 1.3e-4, comes in the ramp,
+  // where the work is still tiny, and falls 4× per halving of Δt too).
+  const TestRun plain = run(with({"numerics.time_step_factor=0.1", "contact.particle_particle.rolling_friction=0",
+                                  "contact.particle_plate.rolling_friction=0"}),
+                            "rolling-none");
+  EXPECT_LT(plain.final_balance, 1e-7);
 }

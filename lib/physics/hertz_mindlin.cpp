@@ -55,11 +55,15 @@ Tangential tangential_force(const Pair& p, double stiffness, Vec3& xi, const Vec
   return t;
 }
 
-Vec3 rolling_torque(double mu_r, double normal_total, double lever, const Vec3& omega, double inertia, double dt) {
+double rolling_coefficient(double mu_r, double normal_total, double lever, const Vec3& omega, double inertia, double dt) {
   const double w = omega.norm();
-  if (w == 0 || normal_total <= 0) return Vec3::Zero();
+  if (w == 0 || normal_total <= 0) return 0;
   const double magnitude = std::min(mu_r * normal_total * lever, inertia * w / dt);
-  return -(magnitude / w) * omega;
+  return magnitude / w;
+}
+
+Vec3 rolling_torque(double mu_r, double normal_total, double lever, const Vec3& omega, double inertia, double dt) {
+  return rolling_torque_of(rolling_coefficient(mu_r, normal_total, lever, omega, inertia, dt), omega);
 }
 
 }  // namespace dembreak::hm

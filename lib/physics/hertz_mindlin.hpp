@@ -59,5 +59,12 @@ Tangential tangential_force(const Pair& p, double stiffness, Vec3& xi, const Vec
 /// capped at I |ω| / Δt so that it cannot reverse ω within one step.
 Vec3 rolling_torque(double rolling_friction, double normal_total, double lever, const Vec3& omega, double inertia,
                     double dt);
+/// The same torque as −c ω: c = min(μ_r max(F_n, 0) ℓ, I |ω| / Δt) / |ω| (0 for ω = 0 or F_n ≤ 0).
+/// All rolling torques on a body point along its −ω, so their sum is −(Σ c) ω.
+double rolling_coefficient(double rolling_friction, double normal_total, double lever, const Vec3& omega,
+                           double inertia, double dt);
+inline Vec3 rolling_torque_of(double coefficient, const Vec3& omega) {
+  return coefficient == 0 ? Vec3::Zero() : Vec3(-coefficient * omega);
+}
 
 }  // namespace dembreak::hm

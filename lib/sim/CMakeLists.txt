@@ -1,5 +1,5 @@
 dembreak_component(sim
-  SOURCES assembly.cpp model.cpp bond_kernel.cpp checkpoint.cpp energy_ledger.cpp abort_policy.cpp explain.cpp engine.cpp impact.cpp impact_file.cpp run_simulate.cpp loading.cpp
+  SOURCES adjacency.cpp assembly.cpp model.cpp bond_kernel.cpp checkpoint.cpp energy_ledger.cpp abort_policy.cpp explain.cpp engine.cpp impact.cpp impact_file.cpp run_simulate.cpp loading.cpp
   DEPS dembreak::core dembreak::io dembreak::geometry dembreak::physics OpenMP::OpenMP_CXX)
 # The bond kernel's loop must be if-converted to run in SIMD lanes: -fno-trapping-math lets the
 # compiler evaluate a division the scalar code guards (IEEE results are unchanged).

@@ -10,6 +10,7 @@
 #include "core/errors.hpp"
 #include "core/format.hpp"
 #include "physics/tangential.hpp"
+#include "sim/adjacency.hpp"
 #include "sim/deterministic.hpp"
 
 namespace dembreak {
@@ -17,26 +18,6 @@ namespace dembreak {
 using ebpm::Dof12;
 
 namespace {
-/// Per-particle lists (CSR) of the pairs (first[k], second[k]), k < count (all by default), a
-/// particle belongs to, in pair order: entry 2k for the first particle, 2k + 1 for the second.
-void build_adjacency(std::size_t n, const std::vector<std::uint32_t>& first, const std::vector<std::uint32_t>& second,
-                     std::vector<std::uint32_t>& start, std::vector<std::uint32_t>& entries,
-                     std::size_t count = std::numeric_limits<std::size_t>::max()) {
-  count = std::min(count, first.size());
-  start.assign(n + 1, 0);
-  for (std::size_t k = 0; k < count; ++k) {
-    ++start[first[k] + 1];
-    ++start[second[k] + 1];
-  }
-  std::partial_sum(start.begin(), start.end(), start.begin());
-  entries.resize(2 * count);
-  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-  for (std::uint32_t k = 0; k < count; ++k) {
-    entries[fill[first[k]]++] = 2 * k;
-    entries[fill[second[k]]++] = 2 * k + 1;
-  }
-}
-
 hm::Pair pair_constants(double E1, double nu1, double E2, double nu2, const ContactParams& c) {
   hm::Pair p;
   p.E_star = hm::effective_modulus(E1, nu1, E2, nu2);
@@ -272,32 +253,49 @@ void Engine::rebuild_pairs() {
   std::vector<std::uint32_t> order(ci_.size());
   std::iota(order.begin(), order.end(), 0u);
   auto key = [&](std::uint32_t c) { return (static_cast<std::uint64_t>(ci_[c]) << 32) | cj_[c]; };
-  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return key(a) < key(b); });
+  // The list is in key order from its last rebuild except for the pairs of bonds broken since.
+  const auto by_key = [&](std::uint32_t a, std::uint32_t b) { return key(a) < key(b); };
+  if (!std::is_sorted(order.begin(), order.end(), by_key)) std::sort(order.begin(), order.end(), by_key);
 
-  std::vector<std::uint32_t> ni, nj;
-  ni.reserve(ci_.size() + n);
-  nj.reserve(ci_.size() + n);
+  // The new pairs, i ascending and j ascending within i: found in one contiguous range of i per
+  // thread and joined in range order, so the list is the same for any thread count.
   cells_.build(x_, 2 * r_max_ + skin_);
-  for (std::uint32_t i = 0; i < n; ++i) {
-    scratch_.clear();
-    cells_.candidates_above(x_, i, scratch_);
-    std::sort(scratch_.begin(), scratch_.end());
-    for (std::uint32_t j : scratch_) {
-      const double cut = r_[i] + r_[j] + skin_;
-      if ((x_[j] - x_[i]).squaredNorm() > cut * cut) continue;
-      // Intact bonded pairs interact only through the bond (docs/physics.md "Contacts").
-      bool bonded = false;
-      for (std::uint32_t e = bond_adj_start_[i]; e < bond_adj_start_[i + 1]; ++e) {
-        const std::uint32_t b = bond_adj_[e] >> 1;
-        if (bonds_.intact[b] && (bonds_.a[b] == j || bonds_.b[b] == j)) {
-          bonded = true;
-          break;
+  const std::size_t ranges = static_cast<std::ptrdiff_t>(n) >= run_.parallel_min ? static_cast<std::size_t>(std::max(1, run_.threads)) : 1;
+  std::vector<std::vector<std::uint32_t>> range_i(ranges), range_j(ranges);
+#pragma omp parallel for schedule(static, 1) num_threads(static_cast<int>(ranges)) if (ranges > 1)
+  for (std::ptrdiff_t r = 0; r < static_cast<std::ptrdiff_t>(ranges); ++r) {
+    const auto k = static_cast<std::size_t>(r);
+    std::vector<std::uint32_t>& ni = range_i[k];
+    std::vector<std::uint32_t>& nj = range_j[k];
+    ni.reserve((ci_.size() + n) / ranges + 16);
+    nj.reserve((ci_.size() + n) / ranges + 16);
+    std::vector<std::uint32_t> near;
+    for (auto i = static_cast<std::uint32_t>(n * k / ranges); i < n * (k + 1) / ranges; ++i) {
+      near.clear();
+      cells_.candidates_above(x_, i, near);
+      std::sort(near.begin(), near.end());
+      for (std::uint32_t j : near) {
+        const double cut = r_[i] + r_[j] + skin_;
+        if ((x_[j] - x_[i]).squaredNorm() > cut * cut) continue;
+        // Intact bonded pairs interact only through the bond (docs/physics.md "Contacts").
+        bool bonded = false;
+        for (std::uint32_t e = bond_adj_start_[i]; e < bond_adj_start_[i + 1]; ++e) {
+          const std::uint32_t b = bond_adj_[e] >> 1;
+          if (bonds_.intact[b] && (bonds_.a[b] == j || bonds_.b[b] == j)) {
+            bonded = true;
+            break;
+          }
         }
+        if (bonded) continue;
+        ni.push_back(i);
+        nj.push_back(j);
       }
-      if (bonded) continue;
-      ni.push_back(i);
-      nj.push_back(j);
     }
+  }
+  std::vector<std::uint32_t> ni = std::move(range_i[0]), nj = std::move(range_j[0]);
+  for (std::size_t k = 1; k < ranges; ++k) {
+    ni.insert(ni.end(), range_i[k].begin(), range_i[k].end());
+    nj.insert(nj.end(), range_j[k].begin(), range_j[k].end());
   }
   const std::size_t c = ni.size();
   std::vector<Vec3> xi(c, Vec3::Zero());
@@ -320,6 +318,22 @@ void Engine::rebuild_pairs() {
   rebuild_contact_adjacency();
 }
 
+void Engine::append_contacts(std::size_t old_count) {
+  // The contact kernel writes every per-contact result before anything reads it: the new
+  // entries need only exist.
+  const std::size_t c = ci_.size();
+  energy_c_.resize(c, 0.0);
+  diss_c_.resize(c, 0.0);
+  cf_.resize(c, Vec3::Zero());
+  cti_.resize(c, Vec3::Zero());
+  ctj_.resize(c, Vec3::Zero());
+  if (terms_.pp_rolling) {
+    crolli_.resize(c, 0.0);
+    crollj_.resize(c, 0.0);
+  }
+  append_adjacency(x_.size(), ci_, cj_, old_count, c_adj_start_, c_adj_);
+}
+
 void Engine::rebuild_contact_adjacency() {
   const std::size_t n = x_.size(), c = ci_.size();
   energy_c_.assign(c, 0.0);
@@ -328,8 +342,8 @@ void Engine::rebuild_contact_adjacency() {
   cti_.assign(c, Vec3::Zero());
   ctj_.assign(c, Vec3::Zero());
   if (terms_.pp_rolling) {
-    crolli_.assign(c, Vec3::Zero());
-    crollj_.assign(c, Vec3::Zero());
+    crolli_.assign(c, 0.0);
+    crollj_.assign(c, 0.0);
   }
   build_adjacency(n, ci_, cj_, c_adj_start_, c_adj_);
 }
@@ -398,6 +412,7 @@ void Engine::process_breaks() {
   // Serial, in bond order: the bonds the lanes left to the scalar path, then the breaks; the
   // contact list, the counts and the energy bank stay deterministic.
   const double t_new = time_ + dt_;
+  const std::size_t contacts_before = ci_.size();
   bool any = false;
   std::vector<std::uint32_t> resum;  // the ends of the bonds that went the scalar way
   // The kernel's candidates, in bond order: live bonds with ratio ≥ 1; the lanes give a bond
@@ -444,7 +459,7 @@ void Engine::process_breaks() {
   // A bond on the scalar path added nothing in the kernel: its particles' sums are made again in
   // bond order with its new loads.
   for (const std::uint32_t p : resum) resum_bond_loads(p);
-  if (any) rebuild_contact_adjacency();
+  if (any) append_contacts(contacts_before);
 }
 
 template <bool Friction, bool Rolling>
@@ -464,7 +479,7 @@ void Engine::contact_kernel(double increment_dt) {
       cf_[k].setZero();
       cti_[k].setZero();
       ctj_[k].setZero();
-      if constexpr (Rolling) crolli_[k] = crollj_[k] = Vec3::Zero();
+      if constexpr (Rolling) crolli_[k] = crollj_[k] = 0;
       continue;
     }
     hm::Pair p = pp_;
@@ -500,12 +515,12 @@ void Engine::contact_kernel(double increment_dt) {
       tj = -lj * n.cross(ft);
     }
     if constexpr (Rolling) {
-      const Vec3 ri = hm::rolling_torque(p.rolling_friction, N.total, li, wi, inertia_[i], dt);
-      const Vec3 rj = hm::rolling_torque(p.rolling_friction, N.total, lj, wj, inertia_[j], dt);
-      ti += ri;
-      tj += rj;
-      crolli_[k] = ri;  // its work is booked per particle in gather_kick
-      crollj_[k] = rj;
+      const double ci = hm::rolling_coefficient(p.rolling_friction, N.total, li, wi, inertia_[i], dt);
+      const double cj = hm::rolling_coefficient(p.rolling_friction, N.total, lj, wj, inertia_[j], dt);
+      ti += hm::rolling_torque_of(ci, wi);
+      tj += hm::rolling_torque_of(cj, wj);
+      crolli_[k] = ci;  // its work is booked per particle in gather_kick
+      crollj_[k] = cj;
     }
     // Dissipation over the step: trapezoidal in the dissipation rate, plus the spring losses.
     diss_c_[k] = e.loss + 0.5 * (power_prev_[k] + e.power) * increment_dt;
@@ -518,7 +533,7 @@ void Engine::contact_kernel(double increment_dt) {
 }
 
 template <bool Friction, bool Rolling>
-void Engine::wall_contact(std::size_t w, std::size_t i, double increment_dt, Vec3& f, Vec3& t, Vec3& roll) {
+void Engine::wall_contact(std::size_t w, std::size_t i, double increment_dt, Vec3& f, Vec3& t, double& roll) {
   // The wall is the second body: n̂ = −normal from the sphere to the wall, R* = r, m* = m.
   const PlanarWall& wall = walls_[w];
   const std::size_t s = w * x_.size() + i;
@@ -568,9 +583,9 @@ void Engine::wall_contact(std::size_t w, std::size_t i, double increment_dt, Vec
     t -= l * n.cross(ft);
   }
   if constexpr (Rolling) {
-    const Vec3 rt = hm::rolling_torque(p.rolling_friction, N.total, l, wi, inertia_[i], dt_);
-    t += rt;
-    roll += rt;
+    const double c = hm::rolling_coefficient(p.rolling_friction, N.total, l, wi, inertia_[i], dt_);
+    t += hm::rolling_torque_of(c, wi);
+    roll += c;
   }
   f -= force;
   dissipated_[i] += e.loss + 0.5 * (wall_power_prev_[s] + e.power) * increment_dt;
@@ -598,7 +613,7 @@ void Engine::gather_kick(bool kick, double increment_dt) {
     bond_force_[i].setZero();
     bond_torque_[i].setZero();
     double diss = 0;
-    Vec3 roll = Vec3::Zero();  // the rolling-friction torques on i
+    double roll = 0;  // Σ c of the rolling torques on i, each −c ω_pred
     for (std::uint32_t e = c_adj_start_[i]; e < c_adj_start_[i + 1]; ++e) {
       const std::uint32_t k = c_adj_[e] >> 1;
       if (c_adj_[e] & 1) {
@@ -622,6 +637,8 @@ void Engine::gather_kick(bool kick, double increment_dt) {
       else wall_contact<false, false>(wl, p, increment_dt, f, t, roll);
     }
     f += m_[i] * gravity_;
+    // The ω every rolling torque on i was computed with (predicted from the previous torque).
+    const Vec3 w_pred = w_[i] + h * inv_inertia_[i] * t_[i];
     f_[i] = f;
     t_[i] = t;
     const Vec3 w_before = w_[i];
@@ -636,9 +653,10 @@ void Engine::gather_kick(bool kick, double increment_dt) {
       // step's first. (A trapezoid in −τ·ω with ω predicted from the previous step's T was off by
       // h²τ·ΔT/I per step; at a platen, where τ flips with ω every step, that is first order: 16 %
       // of the platen work by strain 0.015 at ξ 0.1, docs/physics.md "Energy bookkeeping".)
+      const Vec3 torque = -roll * w_pred;
       const Vec3 w_next = w_[i] + h * inv_inertia_[i] * t;
-      double work = 0.5 * h * roll.dot(w_[i] + w_next);
-      if (kick) work += 0.5 * h * roll.dot(w_before + w_[i]);
+      double work = 0.5 * h * torque.dot(w_[i] + w_next);
+      if (kick) work += 0.5 * h * torque.dot(w_before + w_[i]);
       dissipated_[i] -= work;
     }
     // Non-finite state: 0·x is NaN exactly when x is ±inf or NaN, and a sum of ±0 is ±0 (15

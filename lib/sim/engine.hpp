@@ -184,6 +184,9 @@ class Engine {
   void reslot(const std::vector<std::uint32_t>& order);
   void bond_kernel();
   void process_breaks();
+  /// The contacts from old_count on (broken bonds' pairs) into the per-contact arrays and the
+  /// adjacency, each particle's after its old ones.
+  void append_contacts(std::size_t old_count);
   /// The bond sums of particle p from scratch, from every bond's end loads in bond order (after a
   /// bond went the scalar way).
   void resum_bond_loads(std::uint32_t p);
@@ -191,7 +194,7 @@ class Engine {
   void contact_kernel(double increment_dt);
   void gather_kick(bool kick, double increment_dt);
   template <bool Friction, bool Rolling>
-  void wall_contact(std::size_t w, std::size_t p, double increment_dt, Vec3& f, Vec3& t, Vec3& roll);
+  void wall_contact(std::size_t w, std::size_t p, double increment_dt, Vec3& f, Vec3& t, double& roll);
   double wall_distance(std::size_t w, std::size_t p, double t) const;
   void compute_forces(double increment_dt, bool kick);
   void sample(bool check);
@@ -248,7 +251,7 @@ class Engine {
   std::vector<Vec3> xi_;
   std::vector<double> st_prev_, power_prev_, energy_c_, diss_c_;
   std::vector<Vec3> cf_, cti_, ctj_;  // force on j, torques on i and j
-  std::vector<Vec3> crolli_, crollj_;  // the rolling-friction parts of cti_, ctj_ (for its work)
+  std::vector<double> crolli_, crollj_;  // rolling friction's c (torque −c ω, hm::rolling_coefficient) on i, j
   std::vector<std::uint32_t> c_adj_start_, c_adj_;
   CellList cells_;
   Vec3Array x_ref_;
@@ -256,7 +259,6 @@ class Engine {
   double skin_ = 0;
   std::int64_t rebuilds_ = 0;
   std::int64_t scalar_bond_steps_ = 0;
-  std::vector<std::uint32_t> scratch_;
 
   // Walls: per wall w and particle i, entry w·n + i.
   hm::Pair pw_;

@@ -155,7 +155,6 @@ void Engine::load_state(const H5Reader& in, const std::string& g) {
   power_prev_ = in.read_f64(g + "/contacts/power", c);
   rebuild_contact_adjacency();
   near_wall_ = from_i64<std::uint8_t>(in.read_int(g + "/walls/near", nw));
-  split_gather();
   wall_ref_ = in.read_f64(g + "/walls/reference", nw);
   wall_xi_ = in.read_vec3(g + "/walls/xi", nw);
   wall_st_prev_ = in.read_f64(g + "/walls/stiffness", nw);

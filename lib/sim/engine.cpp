@@ -245,30 +245,6 @@ void Engine::update_neighbor_lists(bool force, double t) {
     ++rebuilds_;
   }
   if (rebuild_walls_now) rebuild_wall_lists(t);
-  if (rebuild_walls_now || gather_begin_.empty()) split_gather();
-}
-
-void Engine::split_gather() {
-  // A sphere near a wall costs the gather a wall contact, about kWallCost spheres' sums: the
-  // ranges hold equal cost, not equal counts (the spheres at an impact plate are neighbours in
-  // index order, and one thread got them all). Any split gives the same sums.
-  constexpr double kWallCost = 8;
-  const std::size_t n = x_.size();
-  const std::size_t ranges = static_cast<std::ptrdiff_t>(n) >= run_.parallel_min ? static_cast<std::size_t>(std::max(1, run_.threads)) : 1;
-  std::vector<double> cost(n + 1, 0.0);
-  for (std::size_t i = 0; i < n; ++i) {
-    double c = 1;
-    for (std::size_t wl = 0; wl < walls_.size(); ++wl) c += near_wall_[wl * n + i] ? kWallCost : 0;
-    cost[i + 1] = cost[i] + c;
-  }
-  gather_begin_.assign(ranges + 1, n);
-  gather_begin_[0] = 0;
-  std::size_t i = 0;
-  for (std::size_t r = 1; r < ranges; ++r) {
-    const double target = cost[n] * static_cast<double>(r) / static_cast<double>(ranges);
-    while (i < n && cost[i] < target) ++i;
-    gather_begin_[r] = i;
-  }
 }
 
 void Engine::rebuild_pairs() {
@@ -625,15 +601,13 @@ void Engine::wall_contact(std::size_t w, std::size_t i, double increment_dt, Vec
 
 void Engine::gather_kick(bool kick, double increment_dt) {
   const double h = 0.5 * dt_;
+  const auto n = static_cast<std::ptrdiff_t>(x_.size());
   const bool pf = terms_.pw_friction, pr = terms_.pw_rolling, pp_rolling = terms_.pp_rolling;
   const bool rolling = pr || pp_rolling;
   const std::size_t walls = walls_.size(), np = x_.size();
   bool bad = false;
-  const auto ranges = static_cast<std::ptrdiff_t>(gather_begin_.size()) - 1;
-#pragma omp parallel for schedule(static, 1) num_threads(static_cast<int>(ranges)) reduction(|| : bad) if (ranges > 1)
-  for (std::ptrdiff_t r = 0; r < ranges; ++r)
-  for (auto i = static_cast<std::ptrdiff_t>(gather_begin_[static_cast<std::size_t>(r)]);
-       i < static_cast<std::ptrdiff_t>(gather_begin_[static_cast<std::size_t>(r) + 1]); ++i) {
+#pragma omp parallel for schedule(static) num_threads(run_.threads) reduction(|| : bad) if (n >= run_.parallel_min)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
     // The bonds first (their sum in bond order, made by the bond kernel), cleared for the next step.
     Vec3 f = bond_force_[i], t = bond_torque_[i];
     bond_force_[i].setZero();

@@ -184,8 +184,6 @@ class Engine {
   void reslot(const std::vector<std::uint32_t>& order);
   void bond_kernel();
   void process_breaks();
-  /// The gather's particle ranges, one per thread, of equal cost (wall contacts weigh more).
-  void split_gather();
   /// The contacts from old_count on (broken bonds' pairs) into the per-contact arrays and the
   /// adjacency, each particle's after its old ones.
   void append_contacts(std::size_t old_count);
@@ -255,7 +253,6 @@ class Engine {
   std::vector<Vec3> cf_, cti_, ctj_;  // force on j, torques on i and j
   std::vector<double> crolli_, crollj_;  // rolling friction's c (torque −c ω, hm::rolling_coefficient) on i, j
   std::vector<std::uint32_t> c_adj_start_, c_adj_;
-  std::vector<std::size_t> gather_begin_;  // the gather's ranges: [gather_begin_[r], gather_begin_[r + 1])
   CellList cells_;
   Vec3Array x_ref_;
   Vec3 mean_ref_ = Vec3::Zero();

@@ -637,8 +637,10 @@ void Engine::gather_kick(bool kick, double increment_dt) {
       else wall_contact<false, false>(wl, p, increment_dt, f, t, roll);
     }
     f += m_[i] * gravity_;
-    // The ω every rolling torque on i was computed with (predicted from the previous torque).
-    const Vec3 w_pred = w_[i] + h * inv_inertia_[i] * t_[i];
+    // The ω every rolling torque on i was computed with (predicted from the previous torque);
+    // only for a sphere with rolling contacts (most of a bonded body's have none).
+    const bool rolls = rolling && roll != 0;
+    const Vec3 w_pred = rolls ? Vec3(w_[i] + h * inv_inertia_[i] * t_[i]) : Vec3::Zero();
     f_[i] = f;
     t_[i] = t;
     const Vec3 w_before = w_[i];
@@ -646,7 +648,7 @@ void Engine::gather_kick(bool kick, double increment_dt) {
       v_[i] += h * inv_m_[i] * f;
       w_[i] += h * inv_inertia_[i] * t;
     }
-    if (rolling) {
+    if (rolls) {
       // The rolling torques' work, exactly as velocity Verlet applies them: a half kick by the
       // total torque T takes ω to ω + (h/I)T, and a torque τ in it does h τ·(ω_before + ω_after)/2.
       // Booked here for both half kicks that use T(t+Δt): this step's (when kick) and the next

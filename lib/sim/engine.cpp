@@ -318,34 +318,32 @@ void Engine::rebuild_pairs() {
   rebuild_contact_adjacency();
 }
 
-void Engine::append_contacts(std::size_t old_count) {
-  // The contact kernel writes every per-contact result before anything reads it: the new
-  // entries need only exist.
+void Engine::size_contact_results(std::size_t keep) {
+  // The per-contact results of the first `keep` contacts stay, the others are zero.
   const std::size_t c = ci_.size();
-  energy_c_.resize(c, 0.0);
-  diss_c_.resize(c, 0.0);
-  cf_.resize(c, Vec3::Zero());
-  cti_.resize(c, Vec3::Zero());
-  ctj_.resize(c, Vec3::Zero());
+  auto fit = [&](auto& column, auto zero) {
+    column.resize(std::min(keep, column.size()));
+    column.resize(c, zero);
+  };
+  fit(energy_c_, 0.0);
+  fit(diss_c_, 0.0);
+  fit(cf_, Vec3::Zero());
+  fit(cti_, Vec3::Zero());
+  fit(ctj_, Vec3::Zero());
   if (terms_.pp_rolling) {
-    crolli_.resize(c, 0.0);
-    crollj_.resize(c, 0.0);
+    fit(crolli_, 0.0);
+    fit(crollj_, 0.0);
   }
+}
+
+void Engine::append_contacts(std::size_t old_count) {
+  size_contact_results(old_count);
   append_adjacency(x_.size(), ci_, cj_, old_count, c_adj_start_, c_adj_);
 }
 
 void Engine::rebuild_contact_adjacency() {
-  const std::size_t n = x_.size(), c = ci_.size();
-  energy_c_.assign(c, 0.0);
-  diss_c_.assign(c, 0.0);
-  cf_.assign(c, Vec3::Zero());
-  cti_.assign(c, Vec3::Zero());
-  ctj_.assign(c, Vec3::Zero());
-  if (terms_.pp_rolling) {
-    crolli_.assign(c, 0.0);
-    crollj_.assign(c, 0.0);
-  }
-  build_adjacency(n, ci_, cj_, c_adj_start_, c_adj_);
+  size_contact_results(0);
+  build_adjacency(x_.size(), ci_, cj_, c_adj_start_, c_adj_);
 }
 
 void Engine::rebuild_wall_lists(double t) {
@@ -603,7 +601,6 @@ void Engine::gather_kick(bool kick, double increment_dt) {
   const double h = 0.5 * dt_;
   const auto n = static_cast<std::ptrdiff_t>(x_.size());
   const bool pf = terms_.pw_friction, pr = terms_.pw_rolling, pp_rolling = terms_.pp_rolling;
-  const bool rolling = pr || pp_rolling;
   const std::size_t walls = walls_.size(), np = x_.size();
   bool bad = false;
 #pragma omp parallel for schedule(static) num_threads(run_.threads) reduction(|| : bad) if (n >= run_.parallel_min)
@@ -639,7 +636,7 @@ void Engine::gather_kick(bool kick, double increment_dt) {
     f += m_[i] * gravity_;
     // The ω every rolling torque on i was computed with (predicted from the previous torque);
     // only for a sphere with rolling contacts (most of a bonded body's have none).
-    const bool rolls = rolling && roll != 0;
+    const bool rolls = roll != 0;  // only a sphere with rolling contacts has a nonzero Σ c
     const Vec3 w_pred = rolls ? Vec3(w_[i] + h * inv_inertia_[i] * t_[i]) : Vec3::Zero();
     f_[i] = f;
     t_[i] = t;

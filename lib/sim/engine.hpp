@@ -187,6 +187,8 @@ class Engine {
   /// The contacts from old_count on (broken bonds' pairs) into the per-contact arrays and the
   /// adjacency, each particle's after its old ones.
   void append_contacts(std::size_t old_count);
+  /// The per-contact result columns sized to the contact list; the first `keep` entries kept.
+  void size_contact_results(std::size_t keep);
   /// The bond sums of particle p from scratch, from every bond's end loads in bond order (after a
   /// bond went the scalar way).
   void resum_bond_loads(std::uint32_t p);

@@ -667,19 +667,29 @@ void Engine::gather_kick(bool kick, double increment_dt) {
 }
 
 void Engine::compute_forces(double increment_dt, bool kick) {
+  double clock = omp_get_wtime();
+  auto lap = [&clock](double& part) {  // adds the time since the last lap to `part`
+    const double now = omp_get_wtime();
+    part += now - clock;
+    clock = now;
+  };
   if (terms_.bonds && increment_dt > 0) {
     bond_kernel();
+    lap(times_.bonds);
     process_breaks();
     // A broken bond costs the kernel as much as a live one: once the broken ones are 1/16 of its
     // range, they are moved out of it (at most ~16 ln(1/(1 − D_r)) times in a run).
     if (run_.compact_bonds && dead_in_live_ > 0 && 16 * dead_in_live_ >= live_bonds_) compact_bonds();
+    lap(times_.breaks);
   }
   const bool f = terms_.pp_friction, r = terms_.pp_rolling;
   if (f && r) contact_kernel<true, true>(increment_dt);
   else if (f) contact_kernel<true, false>(increment_dt);
   else if (r) contact_kernel<false, true>(increment_dt);
   else contact_kernel<false, false>(increment_dt);
+  lap(times_.contacts);
   gather_kick(kick, increment_dt);
+  lap(times_.gather);
 }
 
 void Engine::sample(bool check) {
@@ -718,8 +728,12 @@ void Engine::step() {
   // A non-finite state is caught at the end of the step that made it; this catches one the run
   // started from (the set-up's forces), before the drift moves it into the cell list.
   if (nonfinite_) abort_.non_finite(step_, time_);
+  const double start = omp_get_wtime();
   kick_drift();
+  const double drifted = omp_get_wtime();
+  times_.kick_drift += drifted - start;
   update_neighbor_lists(false, time_ + dt_);
+  times_.neighbor += omp_get_wtime() - drifted;
   force_time_ = static_cast<double>(step_ + 1) * dt_;
   compute_forces(dt_, true);
   ++step_;
@@ -727,9 +741,28 @@ void Engine::step() {
   if (nonfinite_) abort_.non_finite(step_, time_);
   const double eps = 1e-9 * dt_;
   if (time_ >= next_sample_ - eps || step_ == steps_planned_) {
+    const double before = omp_get_wtime();
     sample(true);
+    times_.sample += omp_get_wtime() - before;
     while (next_sample_ <= time_ + eps) next_sample_ += energy_interval_;
   }
+}
+
+std::string step_times_table(const StepTimes& t, std::int64_t steps) {
+  const std::pair<const char*, double> parts[] = {
+      {"kick + drift", t.kick_drift}, {"neighbour lists", t.neighbor}, {"bond kernel", t.bonds},
+      {"bond breaks", t.breaks},      {"contacts", t.contacts},        {"gather + kick", t.gather},
+      {"energy samples", t.sample}};
+  const double total = t.total(), per = steps > 0 ? 1e6 / static_cast<double>(steps) : 0.0;
+  std::string text = "part              wall s      %   us/step\n";
+  char line[128];
+  for (const auto& [name, seconds] : parts) {
+    std::snprintf(line, sizeof line, "%-15s %8.3f %6.1f %9.1f\n", name, seconds,
+                  total > 0 ? 100 * seconds / total : 0.0, seconds * per);
+    text += line;
+  }
+  std::snprintf(line, sizeof line, "%-15s %8.3f %6.1f %9.1f\n", "stepping", total, 100.0, total * per);
+  return text + line;
 }
 
 void Engine::run(const ProgressFn& progress, const std::function<void(const SnapshotView&)>& snapshot) {

@@ -78,6 +78,24 @@ struct PhysicsTerms {
   bool strength_scatter = false;
 };
 
+/// Wall-clock seconds spent in each part of Engine::step() since the Engine was built, as
+/// LAMMPS's end-of-run breakdown reports them (simulate --timings). A diagnostic: not physics,
+/// not in any output file (wall times differ from run to run).
+struct StepTimes {
+  double kick_drift = 0;  // step 1: the first half kick and the drift
+  double neighbor = 0;    // step 2: the displacement check and any Verlet / wall list rebuild
+  double bonds = 0;       // step 3: the bond kernel (lanes, end-load sums, deferred ends)
+  double breaks = 0;      // step 3: the serial break booking, scalar-path bonds, slot compaction
+  double contacts = 0;    // step 4: the particle–particle contact kernel
+  double gather = 0;      // step 5: the per-particle gather, wall contacts and the second half kick
+  double sample = 0;      // energy and history samples
+  double total() const { return kick_drift + neighbor + bonds + breaks + contacts + gather + sample; }
+};
+
+/// The breakdown as a table, one line per part: seconds, share of the stepping time and µs per
+/// step (`steps` steps), e.g. for simulate --timings.
+std::string step_times_table(const StepTimes& times, std::int64_t steps);
+
 /// The state of the run handed to a snapshot writer.
 struct SnapshotView {
   double time;
@@ -154,6 +172,8 @@ class Engine {
   /// Bond-steps done by the scalar path since this Engine was built (a spin beyond the lanes'
   /// series, kLaneSpinLimit; a diagnostic, not in a checkpoint).
   std::int64_t scalar_bond_steps() const { return scalar_bond_steps_; }
+  /// Where the steps' wall time went (StepTimes).
+  const StepTimes& step_times() const { return times_; }
   /// The bonds the bond kernel still runs over: all of them less those moved out broken (a
   /// diagnostic of compact_bonds, not in a checkpoint).
   std::size_t kernel_bonds() const { return live_bonds_; }
@@ -261,6 +281,7 @@ class Engine {
   double skin_ = 0;
   std::int64_t rebuilds_ = 0;
   std::int64_t scalar_bond_steps_ = 0;
+  StepTimes times_;
 
   // Walls: per wall w and particle i, entry w·n + i.
   hm::Pair pw_;

@@ -202,6 +202,7 @@ LoadingReport run_loading(const Scene& scene, const LoadingRequest& rq) {
   rep.peak_strain = rec.peak_displacement / gap;
   rep.platen_gap = gap;
   rep.stop_reason = rec.stop_reason;
+  rep.times = e.step_times();
   return rep;
 }
 

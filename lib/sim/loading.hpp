@@ -74,6 +74,7 @@ struct LoadingReport {
   double time_step = 0, max_energy_error = 0, end_time = 0;
   double peak_force = 0, peak_strain = 0, platen_gap = 0;
   std::string stop_reason;
+  StepTimes times;  // where the stepping time went (wall clock)
 };
 
 /// `simulate SCENE assembly.h5 -o test.h5` for a loading scene: reads the assembly, runs the test,

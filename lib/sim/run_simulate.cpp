@@ -114,6 +114,7 @@ SimulateReport run_simulate(const Scene& scene, const SimulateRequest& request) 
   r.broken_shear = engine.broken(FailureMode::shear);
   r.time_step = engine.time_step();
   r.max_energy_error = engine.max_energy_error();
+  r.times = engine.step_times();
   return r;
 }
 

@@ -32,6 +32,7 @@ struct SimulateReport {
   std::int64_t resumed_at_step = 0;  // > 0 when the run continued from a checkpoint
   std::int64_t checkpoints = 0;      // checkpoints written
   std::string ignored_checkpoint;    // why a found --checkpoint file did not fit this run (it is overwritten)
+  StepTimes times;                   // where this process's stepping time went (wall clock)
 };
 
 SimulateReport run_simulate(const Scene& scene, const SimulateRequest& request);

@@ -27,6 +27,11 @@ make("pair", [[0, 0, 0.01], [2 * r, 0, 0.01]], [r, r], bonds=[[0, 1]])
 make("moving", [[0, 0, 0.01], [2 * r, 0, 0.01]], [r, r], bonds=[[0, 1]], vel=[[0, 0, -5], [0, 0, -5]])
 make("noradius", [[0, 0, 0.01]], None)
 make("badbond", [[0, 0, 0.01], [2 * r, 0, 0.01]], [r, r], bonds=[[0, 2]])
+# A 10 x 10 x 10 simple-cubic block of bonded spheres (its 2,700 bonds give --timings work to time).
+g = np.stack(np.meshgrid(*[np.arange(10)] * 3, indexing="ij"), -1).reshape(-1, 3)
+idx = {tuple(p): k for k, p in enumerate(g)}
+block_bonds = [[idx[tuple(p)], idx[tuple(p + e)]] for p in g for e in np.eye(3, dtype=int) if tuple(p + e) in idx]
+make("block", 2 * r * g + [0, 0, 0.01], [r] * len(g), bonds=block_bonds)
 make("nan", [[0, 0, np.nan], [2 * r, 0, 0.01]], [r, r])
 make("overlap", [[0, 0, 0.01], [1.9 * r, 0, 0.01]], [r, r])
 with open(f"{w}/text.h5", "w") as f: f.write("not hdf5")
@@ -34,7 +39,7 @@ PYEOF
 
 # --help
 "$TOOL" --help >"$WORK/help" || fail "--help exit code"
-for word in Usage --velocity --angle --end-time --threads --snapshots --set --explain "Exit codes"; do
+for word in Usage --velocity --angle --end-time --threads --snapshots --set --explain --timings "Exit codes"; do
   grep -qF -- "$word" "$WORK/help" || fail "--help lacks $word"
 done
 
@@ -111,6 +116,26 @@ grep -qE '^  particle-particle rolling +off +contact.particle_particle.rolling_f
 grep -qE '^  particle-plate friction +on +contact.particle_plate.static_friction = 0.35$' "$WORK/stderr" ||
   fail "--explain: plate friction on: $(cat "$WORK/stderr")"
 grep -qE '^  bonds \(EBPM, Eqs 4-13\) +on +1 bonds in the assembly$' "$WORK/stderr" || fail "--explain: bonds"
+
+# --timings: the parts' seconds add up to the stepping row (each printed to 1 ms), their shares to
+# 100 % (each to 0.1 %), and µs per step is seconds / steps (the step count as printed).
+"$TOOL" "$SCENE" "$WORK/block.h5" --velocity 10 --angle 60 --end-time 2e-5 --timings -o "$WORK/timings.h5" \
+  >"$WORK/stdout" 2>"$WORK/stderr" || fail "--timings run"
+$PY - "$WORK/stderr" <<'PYEOF' || fail "--timings table: $(cat "$WORK/stderr")"
+import re, sys
+text = open(sys.argv[1]).read()
+steps = int(re.search(r"stepping time by part \(([0-9,]+) steps\)", text).group(1).replace(",", ""))
+rows = dict((m.group(1).strip(), tuple(map(float, m.group(2, 3, 4))))
+            for m in re.finditer(r"^([a-z +]+?) +([0-9.]+) +([0-9.]+) +([0-9.]+)$", text, re.M))
+parts = ["kick + drift", "neighbour lists", "bond kernel", "bond breaks", "contacts", "gather + kick", "energy samples"]
+assert sorted(rows) == sorted(parts + ["stepping"]), rows
+total = rows["stepping"][0]
+assert abs(sum(rows[p][0] for p in parts) - total) <= 7 * 0.0005 + 1e-9, rows
+assert total > 0.01, rows  # enough to make the shares meaningful
+assert abs(sum(rows[p][1] for p in parts) - 100) <= 7 * 0.05 + 1e-9, rows
+for p in parts + ["stepping"]:
+    assert abs(rows[p][2] - 1e6 * rows[p][0] / steps) <= 0.05 + 1e6 * 0.0005 / steps, (p, rows[p], steps)
+PYEOF
 
 # Velocity 0 is allowed when the file carries velocities.
 "$TOOL" "$SCENE" "$WORK/moving.h5" --velocity 0 --angle 90 --end-time 1e-5 -o "$WORK/m.h5" >/dev/null 2>&1 ||

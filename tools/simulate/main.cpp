@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
   SimulateRequest request;
   ImpactSetup& setup = request.setup;
   double velocity = std::nan(""), angle = std::nan(""), end_time = std::nan("");
-  bool explain = false;
+  bool explain = false, timings = false;
   setup.threads = omp_get_num_procs();
   auto& app = tool.app();
   tool.add_input("assembly", request.assembly, "assembly.h5 from bond (or hand-written: /particles/{position,radius})");
@@ -53,6 +53,7 @@ int main(int argc, char** argv) {
   app.add_option("--neighbor-skin", setup.neighbor_skin, "Verlet skin as a fraction of the smallest radius")
       ->capture_default_str();
   app.add_flag("--explain", explain, "Print which physics terms the scene enables, and why, on stderr");
+  app.add_flag("--timings", timings, "Print where the stepping time went (wall clock per part of a step) on stderr");
   app.add_option("--checkpoint", request.checkpoint,
                  "Checkpoint FILE, written atomically every --checkpoint-interval; if FILE exists the run "
                  "resumes from it; removed when the run has finished");
@@ -101,9 +102,13 @@ int main(int argc, char** argv) {
     request.progress = progress.callback();
     if (scene.loading) {
       const LoadingReport lr = run_loading(scene, request);
+      if (timings) std::cerr << "simulate: stepping time by part:\n" << step_times_table(lr.times, lr.steps);
       return cli::summary("simulate", loading_summary(lr, cli::seconds_since(start)));
     }
     const SimulateReport r = run_simulate(scene, request);
+    if (timings)
+      std::cerr << "simulate: stepping time by part (" << thousands(r.steps - r.resumed_at_step) << " steps):\n"
+                << step_times_table(r.times, r.steps - r.resumed_at_step);
     if (!r.ignored_checkpoint.empty())
       std::cerr << "simulate: warning: started at t = 0: " << r.ignored_checkpoint << "\n";
     if (r.resumed_at_step > 0)

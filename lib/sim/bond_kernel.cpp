@@ -368,8 +368,10 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void advance_bonds(
     // would not change it).
     for (std::size_t l = 0; l < count; ++l) {
       const std::size_t k = block + l;
-      if (alive[k] != 0.0 && ratio[k] >= 1) out.candidates->push_back(static_cast<std::uint32_t>(k));
-      if (g.loads[l] == 0.0) continue;
+      if (g.loads[l] == 0.0) {  // a live bond that applies no load has ratio ≥ 1: breaking, or flagged
+        if (alive[k] != 0.0) out.candidates->push_back(static_cast<std::uint32_t>(k));
+        continue;
+      }
       const std::uint32_t pa = ia[k], pb = ib[k];
       const double o0 = g.o[0][l], o1 = g.o[1][l], o2 = g.o[2][l];
       if (direct[k] & 1) {

@@ -126,6 +126,14 @@ Engine::Engine(const EngineConfig& config, const TimeStepBounds& bounds, Particl
   layout_bonds();
 
   dt_ = config.time_step_factor * bounds_.critical();
+  // The first half kick's factors per component: (½Δt · 1/m) f is the (h · inv_m) · f of the
+  // kick in gather_kick, bit for bit.
+  kick_v_.resize(3 * n);
+  kick_w_.resize(3 * n);
+  for (std::size_t j = 0; j < 3 * n; ++j) {
+    kick_v_[j] = 0.5 * dt_ * inv_m_[j / 3];
+    kick_w_[j] = 0.5 * dt_ * inv_inertia_[j / 3];
+  }
   steps_planned_ = static_cast<std::int64_t>(std::ceil(run_.end_time / dt_ - 1e-9));
   skin_ = run_.neighbor_skin * r_min_;
   update_neighbor_lists(true, 0.0);
@@ -202,13 +210,17 @@ void Engine::reslot(const std::vector<std::uint32_t>& order) {
 }
 
 void Engine::kick_drift() {
-  const double h = 0.5 * dt_, dt = dt_;
-  const auto n = static_cast<std::ptrdiff_t>(x_.size());
-#pragma omp parallel for schedule(static) num_threads(run_.threads) if (n >= run_.parallel_min)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    v_[i] += h * inv_m_[i] * f_[i];
-    w_[i] += h * inv_inertia_[i] * t_[i];
-    x_[i] += dt * v_[i];
+  // Over the components (3n doubles each), so that the loop runs in SIMD lanes.
+  const double dt = dt_;
+  double *__restrict x = x_.data()->data(), *__restrict v = v_.data()->data(), *__restrict w = w_.data()->data();
+  const double *__restrict f = f_.data()->data(), *__restrict t = t_.data()->data();
+  const double *__restrict kv = kick_v_.data(), *__restrict kw = kick_w_.data();
+  const auto n3 = static_cast<std::ptrdiff_t>(3 * x_.size());
+#pragma omp parallel for simd schedule(static) num_threads(run_.threads) if (n3 >= 3 * run_.parallel_min)
+  for (std::ptrdiff_t j = 0; j < n3; ++j) {
+    v[j] += kv[j] * f[j];
+    w[j] += kw[j] * t[j];
+    x[j] += dt * v[j];
   }
 }
 
@@ -603,7 +615,11 @@ void Engine::gather_kick(bool kick, double increment_dt) {
   const bool pf = terms_.pw_friction, pr = terms_.pw_rolling, pp_rolling = terms_.pp_rolling;
   const std::size_t walls = walls_.size(), np = x_.size();
   bool bad = false;
-#pragma omp parallel for schedule(static) num_threads(run_.threads) reduction(|| : bad) if (n >= run_.parallel_min)
+  // Two loops in one parallel region: the per-particle sums, then (after the barrier) the kick
+  // and the finiteness check over the 3n components, which run in SIMD lanes.
+#pragma omp parallel num_threads(run_.threads) reduction(|| : bad) if (n >= run_.parallel_min)
+  {
+#pragma omp for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     // The bonds first (their sum in bond order, made by the bond kernel), cleared for the next step.
     Vec3 f = bond_force_[i], t = bond_torque_[i];
@@ -640,11 +656,6 @@ void Engine::gather_kick(bool kick, double increment_dt) {
     const Vec3 w_pred = rolls ? Vec3(w_[i] + h * inv_inertia_[i] * t_[i]) : Vec3::Zero();
     f_[i] = f;
     t_[i] = t;
-    const Vec3 w_before = w_[i];
-    if (kick) {
-      v_[i] += h * inv_m_[i] * f;
-      w_[i] += h * inv_inertia_[i] * t;
-    }
     if (rolls) {
       // The rolling torques' work, exactly as velocity Verlet applies them: a half kick by the
       // total torque T takes ω to ω + (h/I)T, and a torque τ in it does h τ·(ω_before + ω_after)/2.
@@ -653,15 +664,39 @@ void Engine::gather_kick(bool kick, double increment_dt) {
       // h²τ·ΔT/I per step; at a platen, where τ flips with ω every step, that is first order: 16 %
       // of the platen work by strain 0.015 at ξ 0.1, docs/physics.md "Energy bookkeeping".)
       const Vec3 torque = -roll * w_pred;
-      const Vec3 w_next = w_[i] + h * inv_inertia_[i] * t;
-      double work = 0.5 * h * torque.dot(w_[i] + w_next);
-      if (kick) work += 0.5 * h * torque.dot(w_before + w_[i]);
+      // ω after this step's half kick (the second loop's kick, bit for bit), and after the next's.
+      const Vec3 w_kicked = kick ? Vec3(w_[i] + h * inv_inertia_[i] * t) : w_[i];
+      const Vec3 w_next = w_kicked + h * inv_inertia_[i] * t;
+      double work = 0.5 * h * torque.dot(w_kicked + w_next);
+      if (kick) work += 0.5 * h * torque.dot(w_[i] + w_kicked);
       dissipated_[i] -= work;
     }
-    // Non-finite state: 0·x is NaN exactly when x is ±inf or NaN, and a sum of ±0 is ±0 (15
-    // products and a sum that vectorise, where allFinite branches per component).
-    const Vec3 zero = 0.0 * f + 0.0 * t + 0.0 * x_[i] + 0.0 * v_[i] + 0.0 * w_[i];
-    bad = bad || !(zero.sum() == 0.0);
+  }
+  // The second half kick, v ← v + (½Δt/m) F (kick_drift's factors), and the non-finite state:
+  // 0·x is NaN exactly when x is ±inf or NaN, and a sum of ±0 is ±0 (products and a sum that
+  // vectorise, where allFinite branches per component). Each thread takes the components of
+  // the particles its first loop had, so the loop reads what that thread just wrote.
+  {
+    const int threads = omp_get_num_threads(), me = omp_get_thread_num();
+    const auto lo = static_cast<std::ptrdiff_t>(3 * (np * static_cast<std::size_t>(me) / static_cast<std::size_t>(threads)));
+    const auto hi = static_cast<std::ptrdiff_t>(3 * (np * static_cast<std::size_t>(me + 1) / static_cast<std::size_t>(threads)));
+    double *__restrict v = v_.data()->data(), *__restrict w = w_.data()->data();
+    const double *__restrict x = x_.data()->data(), *__restrict f = f_.data()->data(), *__restrict t = t_.data()->data();
+    const double *__restrict kv = kick_v_.data(), *__restrict kw = kick_w_.data();
+    double zero = 0;
+    if (kick) {
+#pragma omp simd reduction(+ : zero)
+      for (std::ptrdiff_t j = lo; j < hi; ++j) {
+        v[j] += kv[j] * f[j];
+        w[j] += kw[j] * t[j];
+        zero += 0.0 * f[j] + 0.0 * t[j] + 0.0 * x[j] + 0.0 * v[j] + 0.0 * w[j];
+      }
+    } else {
+#pragma omp simd reduction(+ : zero)
+      for (std::ptrdiff_t j = lo; j < hi; ++j) zero += 0.0 * f[j] + 0.0 * t[j] + 0.0 * x[j] + 0.0 * v[j] + 0.0 * w[j];
+    }
+    bad = bad || !(zero == 0.0);
+  }
   }
   nonfinite_ = bad;
 }

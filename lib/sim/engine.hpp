@@ -234,6 +234,7 @@ class Engine {
   // Particles (structure of arrays).
   Vec3Array x_, v_, w_, f_, t_, x0_;
   std::vector<double> r_, m_, inv_m_, inertia_, inv_inertia_;
+  std::vector<double> kick_v_, kick_w_;  // per component (3n): ½Δt/m and ½Δt/I, kick_drift's factors
   std::vector<double> dissipated_;  // per-particle share of contact and wall dissipation (J)
   double r_min_ = 0, r_max_ = 0;
   Vec3 gravity_ = Vec3::Zero();

@@ -12,7 +12,7 @@ std::int64_t CellList::key_of(const Vec3& x) const {
   return (c[2] * ny_ + c[1]) * nx_ + c[0];
 }
 
-void CellList::build(const Vec3Array& position, double cell) {
+void CellList::build(const Vec3Array& position, double cell, std::size_t dense_limit) {
   cell_ = cell;
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (const auto& x : position) {
@@ -20,19 +20,36 @@ void CellList::build(const Vec3Array& position, double cell) {
     hi = hi.cwiseMax(x);
   }
   if (position.empty()) lo = hi = Vec3::Zero();
-  // One empty cell of margin on every side so that neighbour keys never wrap.
-  origin_ = lo - Vec3::Constant(cell_);
-  nx_ = static_cast<std::int64_t>(std::floor((hi[0] - origin_[0]) / cell_)) + 2;
-  ny_ = static_cast<std::int64_t>(std::floor((hi[1] - origin_[1]) / cell_)) + 2;
+  // At least one empty cell of margin on every side, so that neighbour keys never wrap and the
+  // cell table's rows stay inside it: two cells below, since (lo − (lo − c))/c may round to just
+  // under 1 and put the lowest point in cell 0.
+  origin_ = lo - Vec3::Constant(2 * cell_);
+  auto cells_along = [&](int a) { return std::floor((hi[a] - origin_[a]) / cell_) + 2; };
+  nx_ = static_cast<std::int64_t>(cells_along(0));
+  ny_ = static_cast<std::int64_t>(cells_along(1));
   const std::size_t n = position.size();
+  if (dense_limit == kDefaultDenseLimit) dense_limit = 8 * n + 4096;
+  // In double first: a box of far-flung fragments can hold more cells than an int64 counts.
+  const double cells = cells_along(0) * cells_along(1) * cells_along(2);
   keys_.resize(n);
   order_.resize(n);
   std::vector<std::int64_t> key(n);
   for (std::size_t i = 0; i < n; ++i) key[i] = key_of(position[i]);
-  std::iota(order_.begin(), order_.end(), 0u);
-  std::sort(order_.begin(), order_.end(), [&](std::uint32_t a, std::uint32_t b) {
-    return key[a] != key[b] ? key[a] < key[b] : a < b;
-  });
+  if (cells <= static_cast<double>(dense_limit)) {
+    // Counting sort by key: stable, so by index within a cell, as the sort below.
+    const auto count = static_cast<std::size_t>(cells);
+    cell_start_.assign(count + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) ++cell_start_[static_cast<std::size_t>(key[i]) + 1];
+    for (std::size_t c = 0; c < count; ++c) cell_start_[c + 1] += cell_start_[c];
+    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::uint32_t i = 0; i < n; ++i) order_[fill[static_cast<std::size_t>(key[i])]++] = i;
+  } else {
+    cell_start_.clear();
+    std::iota(order_.begin(), order_.end(), 0u);
+    std::sort(order_.begin(), order_.end(), [&](std::uint32_t a, std::uint32_t b) {
+      return key[a] != key[b] ? key[a] < key[b] : a < b;
+    });
+  }
   for (std::size_t k = 0; k < n; ++k) keys_[k] = key[order_[k]];
 }
 
@@ -42,9 +59,17 @@ void CellList::candidates_above(const Vec3Array& position, std::uint32_t i, std:
     for (std::int64_t dy = -1; dy <= 1; ++dy) {
       // The three cells dx = −1, 0, 1 are consecutive keys: one binary search per row.
       const std::int64_t first = k + (dz * ny_ + dy) * nx_ - 1;
-      auto it = std::lower_bound(keys_.begin(), keys_.end(), first);
-      for (; it != keys_.end() && *it <= first + 2; ++it) {
-        const std::uint32_t j = order_[static_cast<std::size_t>(it - keys_.begin())];
+      std::size_t from, to;
+      if (!cell_start_.empty()) {
+        from = cell_start_[static_cast<std::size_t>(first)];
+        to = cell_start_[static_cast<std::size_t>(first) + 3];
+      } else {
+        from = static_cast<std::size_t>(std::lower_bound(keys_.begin(), keys_.end(), first) - keys_.begin());
+        to = static_cast<std::size_t>(std::upper_bound(keys_.begin() + static_cast<std::ptrdiff_t>(from), keys_.end(), first + 2) -
+                                      keys_.begin());
+      }
+      for (std::size_t e = from; e < to; ++e) {
+        const std::uint32_t j = order_[e];
         if (j > i) out.push_back(j);
       }
     }

@@ -60,6 +60,63 @@ TEST(CellList, CandidatesHoldEveryPairWithinTheCellSizeWhereverThePointsAre) {
   }
 }
 
+TEST(CellList, CellTableAndBinarySearchGiveTheSameCandidatesInTheSameOrder) {
+  // A compact cloud gets the cell table; the same cloud forced to the binary search
+  // (dense_limit 0), and a cloud with two far-flung points (a box of ~1e12 cells), use the search.
+  Vec3Array spread = cloud(600, 1.0, Vec3::Zero(), 11);
+  spread.push_back(Vec3(1e3, -2e3, 5e2));
+  spread.push_back(Vec3(1e3 + 0.05, -2e3, 5e2));  // a pair out there, within the cell size
+  for (const Vec3Array& x : {cloud(600, 1.0, Vec3(-37.3, 5e3, -2e-3), 7), spread}) {
+    CellList table, search;
+    table.build(x, 0.1);
+    search.build(x, 0.1, 0);
+    EXPECT_EQ(table.dense(), x.size() == 600) << "the far-flung cloud must not get a table";
+    EXPECT_FALSE(search.dense());
+    std::vector<std::uint32_t> a, b;
+    std::size_t pairs = 0;
+    for (std::uint32_t i = 0; i < x.size(); ++i) {
+      a.clear();
+      b.clear();
+      table.candidates_above(x, i, a);
+      search.candidates_above(x, i, b);
+      EXPECT_EQ(a, b) << "particle " << i;
+      pairs += a.size();
+    }
+    EXPECT_GT(pairs, 1000u);
+    if (x.size() == 602) {  // the outlying pair is found
+      std::vector<std::uint32_t> near;
+      table.candidates_above(x, 600, near);
+      EXPECT_EQ(near, std::vector<std::uint32_t>{601});
+    }
+  }
+}
+
+TEST(CellList, ALatticeOnTheCellEdgesKeepsItsMarginCells) {
+  // Points on multiples of (nearly) the cell size, where (x − origin)/cell rounds either way:
+  // every pair within the cell size is still a candidate (the lowest points must not fall into
+  // the margin). The cell is 1e-6 larger than the spacing: with exactly equal ones two points
+  // a cell apart can round into cells two apart, which no cell list avoids.
+  for (const double offset : {0.0, -0.3, 7.7, 1e3}) {
+    Vec3Array x;
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j < 6; ++j)
+        for (int k = 0; k < 6; ++k) x.push_back(Vec3(0.1 * i + offset, 0.1 * j - offset, 0.1 * k + 2 * offset));
+    CellList cells;
+    cells.build(x, 0.1 * (1 + 1e-6));
+    ASSERT_TRUE(cells.dense());
+    PairSet candidates;
+    std::vector<std::uint32_t> near;
+    for (std::uint32_t i = 0; i < x.size(); ++i) {
+      near.clear();
+      cells.candidates_above(x, i, near);
+      for (auto j : near) candidates.insert({i, j});
+    }
+    const PairSet within = brute_within(x, 0.1 * (1 + 1e-9));
+    ASSERT_GE(within.size(), 3u * 6 * 6 * 5);  // at least the lattice's edges
+    for (const auto& p : within) EXPECT_TRUE(candidates.count(p)) << offset << ": " << p.first << " " << p.second;
+  }
+}
+
 TEST(CellGrid, PairsWithinAReachAreExactlyTheBruteForceOnes) {
   // Points partly outside the grid's cube are clamped into its border cells: still exact.
   const Vec3Array x = cloud(800, 2.2, Vec3::Constant(-1.1), 3);

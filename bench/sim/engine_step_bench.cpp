@@ -139,7 +139,9 @@ void BM_AllBondsBroken(benchmark::State& s) {
 
 // The contact kernels on the compressed granular ball (no bonds, no plate): the full
 // Hertz–Mindlin law, without rolling friction, without any tangential law.
-const std::vector<std::string> free_ball = {"plate=null"};
+// The ball starts at rest, so the energy error's reference, E_kin(0) + |work| (docs/physics.md
+// "Stability"), is zero and the first energy sample would abort the run: the check is off here.
+const std::vector<std::string> free_ball = {"plate=null", "numerics.energy_tolerance=1e300"};
 void BM_Contacts(benchmark::State& s) { run_steps(s, free_ball, false); }
 void BM_ContactsNoRolling(benchmark::State& s) {
   std::vector<std::string> set = free_ball;

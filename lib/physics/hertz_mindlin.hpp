@@ -2,7 +2,11 @@
 // Hertz–Mindlin (no slip) contact with EDEM's viscous damping, Coulomb friction and EDEM's
 // constant directional rolling friction (docs/physics.md "Contacts"; seed paper §2.2; Antypov & Elliott 2011 for
 // the restitution the damping gives). Pure functions of the pair's state and constants; the
-// engine in lib/sim applies them to particle pairs and the plate.
+// engine in lib/sim applies them to particle pairs and the plate. The ones the contact kernel calls
+// for every pair and step are defined here, inline, so that the compiler optimises across them.
+#include <algorithm>
+#include <cmath>
+
 #include "core/vec.hpp"
 
 namespace dembreak::hm {
@@ -24,6 +28,11 @@ struct Pair {
   bool clip_normal_force = false;
 };
 
+/// Damping coefficient −2 √(5/6) β √(S m*) for a spring of stiffness S.
+inline double damping_coefficient(const Pair& p, double stiffness) {
+  return -2 * std::sqrt(5.0 / 6.0) * p.beta * std::sqrt(stiffness * p.m_star);
+}
+
 struct Normal {
   double elastic = 0;    // 4/3 E* √R* δ^{3/2}
   double stiffness = 0;  // S_n = 2 E* √(R* δ)
@@ -33,16 +42,22 @@ struct Normal {
 
 /// Normal force on the second body along n̂ (n̂ from the first to the second) for overlap δ > 0
 /// and relative normal velocity v_n = (v₂ − v₁)·n̂ (negative while approaching).
-Normal normal_force(const Pair& p, double overlap, double normal_velocity);
+inline Normal normal_force(const Pair& p, double overlap, double normal_velocity) {
+  Normal n;
+  const double root = std::sqrt(p.R_star * overlap);
+  n.elastic = 4.0 / 3.0 * p.E_star * root * overlap;
+  n.stiffness = 2 * p.E_star * root;
+  n.damping = -damping_coefficient(p, n.stiffness) * normal_velocity;
+  n.total = n.elastic + n.damping;
+  if (p.clip_normal_force && n.total < 0) n.total = 0;
+  return n;
+}
 
 /// Elastic energy of the normal spring, 8/15 E* √R* δ^{5/2}.
 double normal_energy(const Pair& p, double overlap);
 
 /// Tangential stiffness S_t = 8 G* √(R* δ).
-double tangential_stiffness(const Pair& p, double overlap);
-
-/// Damping coefficient −2 √(5/6) β √(S m*) for a spring of stiffness S.
-double damping_coefficient(const Pair& p, double stiffness);
+inline double tangential_stiffness(const Pair& p, double overlap) { return 8 * p.G_star * std::sqrt(p.R_star * overlap); }
 
 struct Tangential {
   Vec3 force = Vec3::Zero();  // total tangential force on the second body (spring + damping)
@@ -53,7 +68,19 @@ struct Tangential {
 /// Tangential force from the spring displacement ξ_t (updated in place when the Coulomb limit
 /// μ_s max(F_n, 0) is hit: the total is scaled to the limit and ξ_t reset so that spring plus
 /// damping equals it) and the slip velocity v_s used for damping.
-Tangential tangential_force(const Pair& p, double stiffness, Vec3& xi, const Vec3& slip_velocity, double normal_total);
+inline Tangential tangential_force(const Pair& p, double stiffness, Vec3& xi, const Vec3& slip_velocity, double normal_total) {
+  Tangential t;
+  t.damping = -damping_coefficient(p, stiffness) * slip_velocity;
+  t.force = -stiffness * xi + t.damping;
+  const double limit = p.static_friction * std::max(normal_total, 0.0);
+  const double magnitude = t.force.norm();
+  if (magnitude > limit) {
+    t.force *= magnitude > 0 ? limit / magnitude : 0.0;
+    xi = -(t.force - t.damping) / stiffness;  // spring + damping = the Coulomb limit
+    t.sliding = true;
+  }
+  return t;
+}
 
 /// EDEM rolling friction on one body: −μ_r max(F_n, 0) ℓ ω̂, zero for ω = 0, its magnitude
 /// capped at I |ω| / Δt so that it cannot reverse ω within one step.
@@ -61,8 +88,17 @@ Vec3 rolling_torque(double rolling_friction, double normal_total, double lever, 
                     double dt);
 /// The same torque as −c ω: c = min(μ_r max(F_n, 0) ℓ, I |ω| / Δt) / |ω| (0 for ω = 0 or F_n ≤ 0).
 /// All rolling torques on a body point along its −ω, so their sum is −(Σ c) ω.
-double rolling_coefficient(double rolling_friction, double normal_total, double lever, const Vec3& omega,
-                           double inertia, double dt);
+/// The same from the body's |ω| and its cap I |ω| / Δt (rolling_cap), which a body shares among
+/// all its contacts (the engine computes them once per body and step).
+inline double rolling_cap(double inertia, double omega_norm, double dt) { return inertia * omega_norm / dt; }
+inline double rolling_coefficient_of(double mu_r, double normal_total, double lever, double omega_norm, double cap) {
+  if (omega_norm == 0 || normal_total <= 0) return 0;
+  return std::min(mu_r * normal_total * lever, cap) / omega_norm;
+}
+inline double rolling_coefficient(double mu_r, double normal_total, double lever, const Vec3& omega, double inertia, double dt) {
+  const double w = omega.norm();
+  return rolling_coefficient_of(mu_r, normal_total, lever, w, rolling_cap(inertia, w, dt));
+}
 inline Vec3 rolling_torque_of(double coefficient, const Vec3& omega) {
   return coefficient == 0 ? Vec3::Zero() : Vec3(-coefficient * omega);
 }

@@ -130,6 +130,10 @@ Engine::Engine(const EngineConfig& config, const TimeStepBounds& bounds, Particl
   // kick in gather_kick, bit for bit.
   kick_v_.resize(3 * n);
   kick_w_.resize(3 * n);
+  v_pred_.assign(n, Vec3::Zero());
+  w_pred_.assign(n, Vec3::Zero());
+  w_pred_norm_.assign(n, 0.0);
+  roll_cap_.assign(n, 0.0);
   for (std::size_t j = 0; j < 3 * n; ++j) {
     kick_v_[j] = 0.5 * dt_ * inv_m_[j / 3];
     kick_w_[j] = 0.5 * dt_ * inv_inertia_[j / 3];
@@ -138,6 +142,7 @@ Engine::Engine(const EngineConfig& config, const TimeStepBounds& bounds, Particl
   skin_ = run_.neighbor_skin * r_min_;
   update_neighbor_lists(true, 0.0);
   force_time_ = 0;
+  predict_velocities();
   compute_forces(0.0, false);  // F(0): no increments, only what the initial state holds
   sample(false);
   next_sample_ = energy_interval_;
@@ -210,9 +215,11 @@ void Engine::reslot(const std::vector<std::uint32_t>& order) {
 }
 
 void Engine::kick_drift() {
-  // Over the components (3n doubles each), so that the loop runs in SIMD lanes.
+  // Over the components (3n doubles each), so that the loop runs in SIMD lanes; the predicted
+  // velocities are the half-step ones kicked once more by the same F(t).
   const double dt = dt_;
   double *__restrict x = x_.data()->data(), *__restrict v = v_.data()->data(), *__restrict w = w_.data()->data();
+  double *__restrict vp = v_pred_.data()->data(), *__restrict wp = w_pred_.data()->data();
   const double *__restrict f = f_.data()->data(), *__restrict t = t_.data()->data();
   const double *__restrict kv = kick_v_.data(), *__restrict kw = kick_w_.data();
   const auto n3 = static_cast<std::ptrdiff_t>(3 * x_.size());
@@ -221,6 +228,31 @@ void Engine::kick_drift() {
     v[j] += kv[j] * f[j];
     w[j] += kw[j] * t[j];
     x[j] += dt * v[j];
+    vp[j] = v[j] + kv[j] * f[j];
+    wp[j] = w[j] + kw[j] * t[j];
+  }
+  predict_rolling();
+}
+
+void Engine::predict_velocities() {
+  double *__restrict vp = v_pred_.data()->data(), *__restrict wp = w_pred_.data()->data();
+  const double *__restrict v = v_.data()->data(), *__restrict w = w_.data()->data();
+  const double *__restrict f = f_.data()->data(), *__restrict t = t_.data()->data();
+  const double *__restrict kv = kick_v_.data(), *__restrict kw = kick_w_.data();
+  for (std::size_t j = 0; j < 3 * x_.size(); ++j) {
+    vp[j] = v[j] + kv[j] * f[j];
+    wp[j] = w[j] + kw[j] * t[j];
+  }
+  predict_rolling();
+}
+
+void Engine::predict_rolling() {
+  if (!terms_.pp_rolling && !terms_.pw_rolling) return;
+  const auto n = static_cast<std::ptrdiff_t>(x_.size());
+#pragma omp parallel for schedule(static) num_threads(run_.threads) if (n >= run_.parallel_min)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    w_pred_norm_[i] = w_pred_[i].norm();
+    roll_cap_[i] = hm::rolling_cap(inertia_[i], w_pred_norm_[i], dt_);
   }
 }
 
@@ -474,7 +506,6 @@ void Engine::process_breaks() {
 
 template <bool Friction, bool Rolling>
 void Engine::contact_kernel(double increment_dt) {
-  const double h = 0.5 * dt_, dt = dt_;
   const auto c = static_cast<std::ptrdiff_t>(ci_.size());
 #pragma omp parallel for schedule(static) num_threads(run_.threads) if (c >= run_.parallel_min)
   for (std::ptrdiff_t k = 0; k < c; ++k) {
@@ -496,9 +527,9 @@ void Engine::contact_kernel(double increment_dt) {
     p.R_star = r_[i] * r_[j] / (r_[i] + r_[j]);
     p.m_star = m_[i] * m_[j] / (m_[i] + m_[j]);
     const Vec3 n = d / dist;  // from i to j
-    // Predicted v(t+Δt), ω(t+Δt) for damping; v_, w_ hold the half-step values.
-    const Vec3 vi = v_[i] + h * inv_m_[i] * f_[i], vj = v_[j] + h * inv_m_[j] * f_[j];
-    const Vec3 wi = w_[i] + h * inv_inertia_[i] * t_[i], wj = w_[j] + h * inv_inertia_[j] * t_[j];
+    // Predicted v(t+Δt), ω(t+Δt) for damping (v_pred_, w_pred_); v_, w_ hold the half-step values.
+    const Vec3 &vi = v_pred_[i], &vj = v_pred_[j];
+    const Vec3 &wi = w_pred_[i], &wj = w_pred_[j];
     const double vn = (vj - vi).dot(n);
     const hm::Normal N = hm::normal_force(p, overlap, vn);
     Vec3 force = N.total * n;
@@ -525,8 +556,8 @@ void Engine::contact_kernel(double increment_dt) {
       tj = -lj * n.cross(ft);
     }
     if constexpr (Rolling) {
-      const double ci = hm::rolling_coefficient(p.rolling_friction, N.total, li, wi, inertia_[i], dt);
-      const double cj = hm::rolling_coefficient(p.rolling_friction, N.total, lj, wj, inertia_[j], dt);
+      const double ci = hm::rolling_coefficient_of(p.rolling_friction, N.total, li, w_pred_norm_[i], roll_cap_[i]);
+      const double cj = hm::rolling_coefficient_of(p.rolling_friction, N.total, lj, w_pred_norm_[j], roll_cap_[j]);
       ti += hm::rolling_torque_of(ci, wi);
       tj += hm::rolling_torque_of(cj, wj);
       crolli_[k] = ci;  // its work is booked per particle in gather_kick
@@ -563,8 +594,7 @@ void Engine::wall_contact(std::size_t w, std::size_t i, double increment_dt, Vec
   p.R_star = r_[i];
   p.m_star = m_[i];
   const Vec3 n = towards_wall(wall.normal);
-  const Vec3 vi = v_[i] + h * inv_m_[i] * f_[i];
-  const Vec3 wi = w_[i] + h * inv_inertia_[i] * t_[i];
+  const Vec3 &vi = v_pred_[i], &wi = w_pred_[i];
   // The wall's velocity at mid-step (for the slip increment) and at the end (with the predicted
   // sphere velocity); zero for a fixed wall.
   const bool moving = wall.moving();
@@ -593,7 +623,7 @@ void Engine::wall_contact(std::size_t w, std::size_t i, double increment_dt, Vec
     t -= l * n.cross(ft);
   }
   if constexpr (Rolling) {
-    const double c = hm::rolling_coefficient(p.rolling_friction, N.total, l, wi, inertia_[i], dt_);
+    const double c = hm::rolling_coefficient_of(p.rolling_friction, N.total, l, w_pred_norm_[i], roll_cap_[i]);
     t += hm::rolling_torque_of(c, wi);
     roll += c;
   }
@@ -653,7 +683,7 @@ void Engine::gather_kick(bool kick, double increment_dt) {
     // The ω every rolling torque on i was computed with (predicted from the previous torque);
     // only for a sphere with rolling contacts (most of a bonded body's have none).
     const bool rolls = roll != 0;  // only a sphere with rolling contacts has a nonzero Σ c
-    const Vec3 w_pred = rolls ? Vec3(w_[i] + h * inv_inertia_[i] * t_[i]) : Vec3::Zero();
+    const Vec3 w_pred = rolls ? w_pred_[i] : Vec3::Zero();
     f_[i] = f;
     t_[i] = t;
     if (rolls) {

@@ -33,7 +33,7 @@ set title "simulate: CPU time per bond-step (one thread)"
 set ylabel "ns per bond-step"
 set yrange [0:*]
 set offsets 0, 0, graph 0.25, 0
-set key bottom right
+set key top left
 m = $median
 plot '+' using 1:(m*0.8):(m*1.2) with filledcurves lc rgb "#eeeeee" title "±20 % of the first median", \
      ${plots_cost%, }

@@ -88,16 +88,11 @@ Vec3 rolling_torque(double rolling_friction, double normal_total, double lever, 
                     double dt);
 /// The same torque as −c ω: c = min(μ_r max(F_n, 0) ℓ, I |ω| / Δt) / |ω| (0 for ω = 0 or F_n ≤ 0).
 /// All rolling torques on a body point along its −ω, so their sum is −(Σ c) ω.
-/// The same from the body's |ω| and its cap I |ω| / Δt (rolling_cap), which a body shares among
-/// all its contacts (the engine computes them once per body and step).
-inline double rolling_cap(double inertia, double omega_norm, double dt) { return inertia * omega_norm / dt; }
-inline double rolling_coefficient_of(double mu_r, double normal_total, double lever, double omega_norm, double cap) {
-  if (omega_norm == 0 || normal_total <= 0) return 0;
-  return std::min(mu_r * normal_total * lever, cap) / omega_norm;
-}
 inline double rolling_coefficient(double mu_r, double normal_total, double lever, const Vec3& omega, double inertia, double dt) {
   const double w = omega.norm();
-  return rolling_coefficient_of(mu_r, normal_total, lever, w, rolling_cap(inertia, w, dt));
+  if (w == 0 || normal_total <= 0) return 0;
+  const double magnitude = std::min(mu_r * normal_total * lever, inertia * w / dt);
+  return magnitude / w;
 }
 inline Vec3 rolling_torque_of(double coefficient, const Vec3& omega) {
   return coefficient == 0 ? Vec3::Zero() : Vec3(-coefficient * omega);

@@ -132,8 +132,6 @@ Engine::Engine(const EngineConfig& config, const TimeStepBounds& bounds, Particl
   kick_w_.resize(3 * n);
   v_pred_.assign(n, Vec3::Zero());
   w_pred_.assign(n, Vec3::Zero());
-  w_pred_norm_.assign(n, 0.0);
-  roll_cap_.assign(n, 0.0);
   for (std::size_t j = 0; j < 3 * n; ++j) {
     kick_v_[j] = 0.5 * dt_ * inv_m_[j / 3];
     kick_w_[j] = 0.5 * dt_ * inv_inertia_[j / 3];
@@ -231,7 +229,6 @@ void Engine::kick_drift() {
     vp[j] = v[j] + kv[j] * f[j];
     wp[j] = w[j] + kw[j] * t[j];
   }
-  predict_rolling();
 }
 
 void Engine::predict_velocities() {
@@ -242,17 +239,6 @@ void Engine::predict_velocities() {
   for (std::size_t j = 0; j < 3 * x_.size(); ++j) {
     vp[j] = v[j] + kv[j] * f[j];
     wp[j] = w[j] + kw[j] * t[j];
-  }
-  predict_rolling();
-}
-
-void Engine::predict_rolling() {
-  if (!terms_.pp_rolling && !terms_.pw_rolling) return;
-  const auto n = static_cast<std::ptrdiff_t>(x_.size());
-#pragma omp parallel for schedule(static) num_threads(run_.threads) if (n >= run_.parallel_min)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    w_pred_norm_[i] = w_pred_[i].norm();
-    roll_cap_[i] = hm::rolling_cap(inertia_[i], w_pred_norm_[i], dt_);
   }
 }
 
@@ -556,8 +542,8 @@ void Engine::contact_kernel(double increment_dt) {
       tj = -lj * n.cross(ft);
     }
     if constexpr (Rolling) {
-      const double ci = hm::rolling_coefficient_of(p.rolling_friction, N.total, li, w_pred_norm_[i], roll_cap_[i]);
-      const double cj = hm::rolling_coefficient_of(p.rolling_friction, N.total, lj, w_pred_norm_[j], roll_cap_[j]);
+      const double ci = hm::rolling_coefficient(p.rolling_friction, N.total, li, wi, inertia_[i], dt_);
+      const double cj = hm::rolling_coefficient(p.rolling_friction, N.total, lj, wj, inertia_[j], dt_);
       ti += hm::rolling_torque_of(ci, wi);
       tj += hm::rolling_torque_of(cj, wj);
       crolli_[k] = ci;  // its work is booked per particle in gather_kick
@@ -623,7 +609,7 @@ void Engine::wall_contact(std::size_t w, std::size_t i, double increment_dt, Vec
     t -= l * n.cross(ft);
   }
   if constexpr (Rolling) {
-    const double c = hm::rolling_coefficient_of(p.rolling_friction, N.total, l, w_pred_norm_[i], roll_cap_[i]);
+    const double c = hm::rolling_coefficient(p.rolling_friction, N.total, l, wi, inertia_[i], dt_);
     t += hm::rolling_torque_of(c, wi);
     roll += c;
   }

@@ -186,10 +186,9 @@ class Engine {
 
  private:
   void kick_drift();
-  /// v_pred_, w_pred_ (and the rolling terms) from the current v, ω, F, T, without kick or drift
-  /// (the set-up's forces; kick_drift makes them with the kick).
+  /// v_pred_, w_pred_ from the current v, ω, F, T, without kick or drift (the set-up's forces;
+  /// kick_drift makes them with the kick).
   void predict_velocities();
-  void predict_rolling();
   /// `t`: the time the current positions belong to (the walls' positions then).
   void update_neighbor_lists(bool force, double t);
   void rebuild_pairs();
@@ -240,10 +239,8 @@ class Engine {
   std::vector<double> r_, m_, inv_m_, inertia_, inv_inertia_;
   std::vector<double> kick_v_, kick_w_;  // per component (3n): ½Δt/m and ½Δt/I, kick_drift's factors
   // The predicted v(t+Δt) ≈ v(t+½Δt) + (½Δt/m) F(t) and ω(t+Δt) likewise, which every contact of the
-  // step damps with (made once per sphere by kick_drift, not once per contact), and for rolling
-  // friction |ω_pred| and its cap I |ω_pred| / Δt (hm::rolling_coefficient_of).
+  // step damps with (made once per sphere by kick_drift, not once per contact end).
   Vec3Array v_pred_, w_pred_;
-  std::vector<double> w_pred_norm_, roll_cap_;
   std::vector<double> dissipated_;  // per-particle share of contact and wall dissipation (J)
   double r_min_ = 0, r_max_ = 0;
   Vec3 gravity_ = Vec3::Zero();

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/vec.hpp"
+#include "geometry/cell_sort.hpp"
 
 namespace dembreak {
 
@@ -27,18 +28,9 @@ class CellGrid {
 
   /// Sorts the points into cells (counting sort: stable, deterministic).
   void build(const Vec3Array& x) {
-    const std::size_t cells = static_cast<std::size_t>(n_ * n_ * n_);
-    start_.assign(cells + 1, 0);
     cell_of_.resize(x.size());
-    for (std::size_t i = 0; i < x.size(); ++i) {
-      cell_of_[i] = cell_index(x[i]);
-      ++start_[static_cast<std::size_t>(cell_of_[i]) + 1];
-    }
-    for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
-    members_.resize(x.size());
-    std::vector<std::int64_t> fill(start_.begin(), start_.end() - 1);
-    for (std::size_t i = 0; i < x.size(); ++i)
-      members_[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_of_[i])]++)] = static_cast<std::int32_t>(i);
+    for (std::size_t i = 0; i < x.size(); ++i) cell_of_[i] = cell_index(x[i]);
+    sort_into_cells(cell_of_, static_cast<std::size_t>(n_ * n_ * n_), start_, members_);
   }
 
   /// Calls fn(j) for every point j in the 27 cells around `p`.

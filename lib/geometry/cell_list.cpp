@@ -5,6 +5,8 @@
 #include <limits>
 #include <numeric>
 
+#include "geometry/cell_sort.hpp"
+
 namespace dembreak {
 
 std::int64_t CellList::key_of(const Vec3& x) const {
@@ -31,25 +33,21 @@ void CellList::build(const Vec3Array& position, double cell, std::size_t dense_l
   if (dense_limit == kDefaultDenseLimit) dense_limit = 8 * n + 4096;
   // In double first: a box of far-flung fragments can hold more cells than an int64 counts.
   const double cells = cells_along(0) * cells_along(1) * cells_along(2);
-  keys_.resize(n);
-  order_.resize(n);
   std::vector<std::int64_t> key(n);
   for (std::size_t i = 0; i < n; ++i) key[i] = key_of(position[i]);
   if (cells <= static_cast<double>(dense_limit)) {
-    // Counting sort by key: stable, so by index within a cell, as the sort below.
-    const auto count = static_cast<std::size_t>(cells);
-    cell_start_.assign(count + 1, 0);
-    for (std::size_t i = 0; i < n; ++i) ++cell_start_[static_cast<std::size_t>(key[i]) + 1];
-    for (std::size_t c = 0; c < count; ++c) cell_start_[c + 1] += cell_start_[c];
-    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::uint32_t i = 0; i < n; ++i) order_[fill[static_cast<std::size_t>(key[i])]++] = i;
-  } else {
-    cell_start_.clear();
-    std::iota(order_.begin(), order_.end(), 0u);
-    std::sort(order_.begin(), order_.end(), [&](std::uint32_t a, std::uint32_t b) {
-      return key[a] != key[b] ? key[a] < key[b] : a < b;
-    });
+    // Stable, so by index within a cell, as the sort below; the rows are found in the table.
+    sort_into_cells(key, static_cast<std::size_t>(cells), cell_start_, order_);
+    keys_.clear();
+    return;
   }
+  cell_start_.clear();
+  order_.resize(n);
+  std::iota(order_.begin(), order_.end(), 0u);
+  std::sort(order_.begin(), order_.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return key[a] != key[b] ? key[a] < key[b] : a < b;
+  });
+  keys_.resize(n);
   for (std::size_t k = 0; k < n; ++k) keys_[k] = key[order_[k]];
 }
 

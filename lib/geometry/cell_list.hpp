@@ -37,7 +37,7 @@ class CellList {
   double cell_ = 1;
   Vec3 origin_ = Vec3::Zero();
   std::int64_t nx_ = 1, ny_ = 1;
-  std::vector<std::int64_t> keys_;      // sorted cell keys, one per particle
+  std::vector<std::int64_t> keys_;      // search: the sorted cell keys, one per particle; table: empty
   std::vector<std::uint32_t> order_;    // particle indices sorted by cell key
   std::vector<std::uint32_t> cell_start_;  // dense: order_ index of each cell's first particle (cells + 1); else empty
 };

@@ -126,8 +126,8 @@ Engine::Engine(const EngineConfig& config, const TimeStepBounds& bounds, Particl
   layout_bonds();
 
   dt_ = config.time_step_factor * bounds_.critical();
-  // The first half kick's factors per component: (½Δt · 1/m) f is the (h · inv_m) · f of the
-  // kick in gather_kick, bit for bit.
+  // The half kicks' factors per component (kick_drift, gather_kick): ½Δt · 1/m, the h · inv_m
+  // of the per-sphere form, so (h · inv_m) · f bit for bit.
   kick_v_.resize(3 * n);
   kick_w_.resize(3 * n);
   v_pred_.assign(n, Vec3::Zero());
@@ -631,12 +631,14 @@ void Engine::gather_kick(bool kick, double increment_dt) {
   const bool pf = terms_.pw_friction, pr = terms_.pw_rolling, pp_rolling = terms_.pp_rolling;
   const std::size_t walls = walls_.size(), np = x_.size();
   bool bad = false;
-  // Two loops in one parallel region: the per-particle sums, then (after the barrier) the kick
-  // and the finiteness check over the 3n components, which run in SIMD lanes.
+  // Each thread takes one contiguous range of spheres for two loops: the per-sphere sums, then
+  // the kick and the finiteness check over the same spheres' 3 components each, which run in
+  // SIMD lanes. The second loop reads only what the thread's first loop wrote: no barrier.
 #pragma omp parallel num_threads(run_.threads) reduction(|| : bad) if (n >= run_.parallel_min)
   {
-#pragma omp for schedule(static)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
+  const auto threads = static_cast<std::size_t>(omp_get_num_threads()), me = static_cast<std::size_t>(omp_get_thread_num());
+  const auto first = static_cast<std::ptrdiff_t>(np * me / threads), last = static_cast<std::ptrdiff_t>(np * (me + 1) / threads);
+  for (std::ptrdiff_t i = first; i < last; ++i) {
     // The bonds first (their sum in bond order, made by the bond kernel), cleared for the next step.
     Vec3 f = bond_force_[i], t = bond_torque_[i];
     bond_force_[i].setZero();
@@ -690,12 +692,9 @@ void Engine::gather_kick(bool kick, double increment_dt) {
   }
   // The second half kick, v ← v + (½Δt/m) F (kick_drift's factors), and the non-finite state:
   // 0·x is NaN exactly when x is ±inf or NaN, and a sum of ±0 is ±0 (products and a sum that
-  // vectorise, where allFinite branches per component). Each thread takes the components of
-  // the particles its first loop had, so the loop reads what that thread just wrote.
+  // vectorise, where allFinite branches per component).
   {
-    const int threads = omp_get_num_threads(), me = omp_get_thread_num();
-    const auto lo = static_cast<std::ptrdiff_t>(3 * (np * static_cast<std::size_t>(me) / static_cast<std::size_t>(threads)));
-    const auto hi = static_cast<std::ptrdiff_t>(3 * (np * static_cast<std::size_t>(me + 1) / static_cast<std::size_t>(threads)));
+    const std::ptrdiff_t lo = 3 * first, hi = 3 * last;
     double *__restrict v = v_.data()->data(), *__restrict w = w_.data()->data();
     const double *__restrict x = x_.data()->data(), *__restrict f = f_.data()->data(), *__restrict t = t_.data()->data();
     const double *__restrict kv = kick_v_.data(), *__restrict kw = kick_w_.data();

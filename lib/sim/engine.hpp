@@ -237,7 +237,7 @@ class Engine {
   // Particles (structure of arrays).
   Vec3Array x_, v_, w_, f_, t_, x0_;
   std::vector<double> r_, m_, inv_m_, inertia_, inv_inertia_;
-  std::vector<double> kick_v_, kick_w_;  // per component (3n): ½Δt/m and ½Δt/I, kick_drift's factors
+  std::vector<double> kick_v_, kick_w_;  // per component (3n): ½Δt/m and ½Δt/I, the half kicks' factors
   // The predicted v(t+Δt) ≈ v(t+½Δt) + (½Δt/m) F(t) and ω(t+Δt) likewise, which every contact of the
   // step damps with (made once per sphere by kick_drift, not once per contact end).
   Vec3Array v_pred_, w_pred_;

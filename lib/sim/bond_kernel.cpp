@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <initializer_list>
 #include <limits>
 
 namespace dembreak {
@@ -157,6 +159,58 @@ ebpm::EndLoads bond_end_loads(const BondState& s, std::size_t k) {
 // a third of its instructions to the stack with AVX2's 16 registers).
 namespace {
 constexpr std::size_t kBlock = 128;
+
+// Software prefetch, for bodies whose bond state (≈ 380 B per bond) and particle data outgrow the
+// caches: from 20,000 bonds on (bench/README.md, "Large bodies": 13–19 % off the step from 1e5
+// bonds, 2–4 % dearer below 1e4). Two kinds of stream stall the kernel there. The ~32 columns of
+// the bond state, read in step with the bonds, which the hardware prefetchers do not run far enough
+// ahead on; and the β particles, which the Morton order puts up to n/2 entries away from α (10 % of
+// the bonds more than 2,000 particles). Prefetches change no result. The threshold is
+// kPrefetchFromBonds (bond_kernel.hpp).
+constexpr std::size_t kColumnLead = 2 * kBlock;  // the columns of the block after next
+constexpr std::size_t kParticleLead = 32;        // the β particle of the bond 32 on
+
+/// The bond-state columns of advance_bonds, prefetched a block at a time, four 64-byte lines per
+/// bond of the block being gathered (32 columns × 16 lines = 512 lines per 128 bonds). Addresses
+/// are formed as integers: the lines of a narrow column (the indices, the flags) run past the block
+/// and may run past the array, which a prefetch may do and a pointer may not.
+class ColumnPrefetch {
+ public:
+  ColumnPrefetch(std::initializer_list<const double*> written, std::initializer_list<const double*> read,
+                 const std::uint32_t* ia, const std::uint32_t* ib, const std::uint8_t* direct) {
+    for (const double* c : written) add(c, 8);
+    written_ = count_;
+    for (const double* c : read) add(c, 8);
+    add(ia, 4);
+    add(ib, 4);
+    add(direct, 1);
+  }
+  /// The four lines of column l / 4 of the block that starts at bond `first` for l = 0 … 127.
+  __attribute__((always_inline)) void fetch(std::size_t first, std::size_t l) const {
+    const std::size_t c = l >> 2;
+    const std::uintptr_t p = base_[c] + first * size_[c] + (l & 3) * 256;
+    if (c < written_) {
+      __builtin_prefetch(reinterpret_cast<const void*>(p), 1, 3);
+      __builtin_prefetch(reinterpret_cast<const void*>(p + 64), 1, 3);
+      __builtin_prefetch(reinterpret_cast<const void*>(p + 128), 1, 3);
+      __builtin_prefetch(reinterpret_cast<const void*>(p + 192), 1, 3);
+    } else {
+      __builtin_prefetch(reinterpret_cast<const void*>(p), 0, 3);
+      __builtin_prefetch(reinterpret_cast<const void*>(p + 64), 0, 3);
+      __builtin_prefetch(reinterpret_cast<const void*>(p + 128), 0, 3);
+      __builtin_prefetch(reinterpret_cast<const void*>(p + 192), 0, 3);
+    }
+  }
+
+ private:
+  void add(const void* column, std::size_t size) {
+    base_[count_] = reinterpret_cast<std::uintptr_t>(column);
+    size_[count_++] = size;
+  }
+  std::uintptr_t base_[kBlock / 4] = {};  // a column's lines past the 32 given: none (size 0)
+  std::size_t size_[kBlock / 4] = {};
+  std::size_t count_ = 0, written_ = 0;
+};
 struct Scratch {
   double d0[kBlock], d1[kBlock], d2[kBlock];  // x_β − x_α
   double va0[kBlock], va1[kBlock], va2[kBlock], vb0[kBlock], vb1[kBlock], vb2[kBlock];
@@ -199,6 +253,12 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void advance_bonds(
   const double c_bend = s.tension_bending;
   Scratch g;
 
+  // Software prefetch for a body whose state outgrows the caches (see ColumnPrefetch).
+  const bool prefetch = s.size() >= kPrefetchFromBonds;
+  const ColumnPrefetch columns({fx0, fx1, fx2, fy0, fy1, fy2, FA0, FA1, FA2, MA0, MA1, MA2, MB1, MB2, ratio, half_work, spin},
+                               {inv_area, r_over_i, axial, torsional, ka, kb, kc, kd, inv_st, inv_sc, inv_ss, alive}, ia, ib,
+                               direct);
+
   for (std::size_t block = begin; block < end; block += kBlock) {
     const std::size_t count = std::min(kBlock, end - block);
     double* __restrict u[12];
@@ -206,6 +266,17 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void advance_bonds(
     for (std::size_t l = 0; l < count; ++l) {
       const std::size_t i = 3 * static_cast<std::size_t>(ia[block + l]);
       const std::size_t j = 3 * static_cast<std::size_t>(ib[block + l]);
+      if (prefetch) {
+        if (block + kColumnLead < end) columns.fetch(block + kColumnLead, l);
+        if (block + l + kParticleLead < end) {
+          const std::size_t jn = 3 * static_cast<std::size_t>(ib[block + l + kParticleLead]);
+          __builtin_prefetch(X + jn, 0, 3);
+          __builtin_prefetch(V + jn, 0, 3);
+          __builtin_prefetch(W + jn, 0, 3);
+          __builtin_prefetch(SF + jn, 1, 3);
+          __builtin_prefetch(ST + jn, 1, 3);
+        }
+      }
       g.d0[l] = X[j] - X[i];
       g.d1[l] = X[j + 1] - X[i + 1];
       g.d2[l] = X[j + 2] - X[i + 2];

@@ -27,6 +27,10 @@ namespace dembreak {
 /// scalar path: the lanes use the series of cos and sin, exact to rounding below it.
 inline constexpr double kLaneSpinLimit = 1e-2;
 
+/// From this many bonds on, advance_bonds prefetches the bond state and the β particles in software
+/// (bond_kernel.cpp, ColumnPrefetch): where ≈ 380 B of state per bond outgrow the caches.
+inline constexpr std::size_t kPrefetchFromBonds = 20000;
+
 /// The bond state of a run, structure of arrays, in bond order.
 struct BondState {
   std::size_t size() const { return a.size(); }

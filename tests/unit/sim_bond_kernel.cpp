@@ -93,10 +93,10 @@ struct Sums {
 
 bool same3(const Vec3& a, const Vec3& b) { return same(a[0], b[0]) && same(a[1], b[1]) && same(a[2], b[2]); }
 
-TEST_P(BondKernelConvention, LanesEqualTheScalarEbpmFunctionsBitForBit) {
+/// advance_bonds over n bonds of make_case against the scalar path, field by field and bit by bit.
+void expect_lanes_equal_the_scalar_path(std::size_t n, double tension_bending) {
   const double dt = 6e-8;
-  const std::size_t n = 1000;  // several blocks, and a remainder
-  Case lanes = make_case(n, 3, dt, GetParam()), scalar = make_case(n, 3, dt, GetParam());
+  Case lanes = make_case(n, 3, dt, tension_bending), scalar = make_case(n, 3, dt, tension_bending);
   Sums sums{Vec3Array(2 * n, Vec3::Zero()), Vec3Array(2 * n, Vec3::Zero()), {}, {}};
   const std::vector<std::uint8_t> direct(n, 3);
   advance_bonds(lanes.state, 0, n, lanes.x, lanes.v, lanes.w, dt, sums.out(direct));
@@ -150,8 +150,19 @@ TEST_P(BondKernelConvention, LanesEqualTheScalarEbpmFunctionsBitForBit) {
     compared += 4;
   }
   EXPECT_EQ(compared, static_cast<int>(20 * n));
-  std::cout << "bond kernel, c = " << GetParam() << ": " << flagged << " bonds on the scalar path, " << broke
+  std::cout << "bond kernel, c = " << tension_bending << ": " << flagged << " bonds on the scalar path, " << broke
             << " broke, all " << n << " bit-identical\n";
+}
+
+TEST_P(BondKernelConvention, LanesEqualTheScalarEbpmFunctionsBitForBit) {
+  expect_lanes_equal_the_scalar_path(1000, GetParam());  // several blocks, and a remainder
+}
+
+// A body large enough for the kernel's software prefetch (which must change nothing; its addresses
+// run past the narrow columns' ends, which ASan would report if they were loads).
+TEST(BondKernel, LanesWithPrefetchEqualTheScalarPathBitForBit) {
+  const std::size_t n = kPrefetchFromBonds + 1000 + 37;
+  expect_lanes_equal_the_scalar_path(n, 1.0);
 }
 
 INSTANTIATE_TEST_SUITE_P(TensileStress, BondKernelConvention, ::testing::Values(1.0, -1.0, 0.5));

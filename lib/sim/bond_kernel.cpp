@@ -3,8 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <initializer_list>
 #include <limits>
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 namespace dembreak {
 
@@ -170,14 +175,26 @@ constexpr std::size_t kBlock = 128;
 constexpr std::size_t kColumnLead = 2 * kBlock;  // the columns of the block after next
 constexpr std::size_t kParticleLead = 32;        // the β particle of the bond 32 on
 
-/// The bond-state columns of advance_bonds, prefetched a block at a time, four 64-byte lines per
-/// bond of the block being gathered (32 columns × 16 lines = 512 lines per 128 bonds). Addresses
-/// are formed as integers: the lines of a narrow column (the indices, the flags) run past the block
-/// and may run past the array, which a prefetch may do and a pointer may not.
-class ColumnPrefetch {
+/// What gather_block reads: the particles' x, v, ω (3 doubles each) and the bonds' ends.
+struct GatherInput {
+  const double* x;
+  const double* v;
+  const double* w;
+  const std::uint32_t* ia;
+  const std::uint32_t* ib;
+};
+
+/// The large-body prefetch, issued by the gather a group of four bonds at a time: the 16 lines of
+/// one bond-state column of the block after next (32 columns × 16 lines of 64 B per 128 bonds), and
+/// the x, v, ω and load sums of the β particles kParticleLead bonds on. Addresses are formed as
+/// integers: the lines of a narrow column (the indices, the flags) run past the block and may run
+/// past the array, which a prefetch may do and a pointer may not.
+class Prefetch {
  public:
-  ColumnPrefetch(std::initializer_list<const double*> written, std::initializer_list<const double*> read,
-                 const std::uint32_t* ia, const std::uint32_t* ib, const std::uint8_t* direct) {
+  Prefetch(std::initializer_list<const double*> written, std::initializer_list<const double*> read,
+           const std::uint32_t* ia, const std::uint32_t* ib, const std::uint8_t* direct, const double* force,
+           const double* torque)
+      : force_(force), torque_(torque) {
     for (const double* c : written) add(c, 8);
     written_ = count_;
     for (const double* c : read) add(c, 8);
@@ -185,20 +202,24 @@ class ColumnPrefetch {
     add(ib, 4);
     add(direct, 1);
   }
-  /// The four lines of column l / 4 of the block that starts at bond `first` for l = 0 … 127.
-  __attribute__((always_inline)) void fetch(std::size_t first, std::size_t l) const {
+  /// For the group of bonds first + l … first + l + 3 (l a multiple of 4) of a range ending at end.
+  void fetch_group(const GatherInput& in, std::size_t first, std::size_t l, std::size_t end) const {
     const std::size_t c = l >> 2;
-    const std::uintptr_t p = base_[c] + first * size_[c] + (l & 3) * 256;
-    if (c < written_) {
-      __builtin_prefetch(reinterpret_cast<const void*>(p), 1, 3);
-      __builtin_prefetch(reinterpret_cast<const void*>(p + 64), 1, 3);
-      __builtin_prefetch(reinterpret_cast<const void*>(p + 128), 1, 3);
-      __builtin_prefetch(reinterpret_cast<const void*>(p + 192), 1, 3);
-    } else {
-      __builtin_prefetch(reinterpret_cast<const void*>(p), 0, 3);
-      __builtin_prefetch(reinterpret_cast<const void*>(p + 64), 0, 3);
-      __builtin_prefetch(reinterpret_cast<const void*>(p + 128), 0, 3);
-      __builtin_prefetch(reinterpret_cast<const void*>(p + 192), 0, 3);
+    if (first + kColumnLead < end && c < count_) {
+      const std::uintptr_t p = base_[c] + (first + kColumnLead) * size_[c];
+      if (c < written_) {
+        for (std::uintptr_t o = 0; o < 1024; o += 64) __builtin_prefetch(reinterpret_cast<const void*>(p + o), 1, 3);
+      } else {
+        for (std::uintptr_t o = 0; o < 1024; o += 64) __builtin_prefetch(reinterpret_cast<const void*>(p + o), 0, 3);
+      }
+    }
+    for (std::size_t k = first + l + kParticleLead; k < std::min(first + l + 4 + kParticleLead, end); ++k) {
+      const std::size_t j = 3 * static_cast<std::size_t>(in.ib[k]);
+      __builtin_prefetch(in.x + j, 0, 3);
+      __builtin_prefetch(in.v + j, 0, 3);
+      __builtin_prefetch(in.w + j, 0, 3);
+      __builtin_prefetch(force_ + j, 1, 3);
+      __builtin_prefetch(torque_ + j, 1, 3);
     }
   }
 
@@ -207,10 +228,14 @@ class ColumnPrefetch {
     base_[count_] = reinterpret_cast<std::uintptr_t>(column);
     size_[count_++] = size;
   }
-  std::uintptr_t base_[kBlock / 4] = {};  // a column's lines past the 32 given: none (size 0)
-  std::size_t size_[kBlock / 4] = {};
+  static constexpr std::size_t kColumns = kBlock / 4;  // one column per group of four bonds
+  std::uintptr_t base_[kColumns] = {};
+  std::size_t size_[kColumns] = {};
   std::size_t count_ = 0, written_ = 0;
+  const double* force_;
+  const double* torque_;
 };
+
 struct Scratch {
   double d0[kBlock], d1[kBlock], d2[kBlock];  // x_β − x_α
   double va0[kBlock], va1[kBlock], va2[kBlock], vb0[kBlock], vb1[kBlock], vb2[kBlock];
@@ -222,6 +247,119 @@ struct Scratch {
   double o[9][kBlock];                        // the global end loads: force on α, moments on α, β
   double loads[kBlock];                       // 1: the bond applies them (live, not breaking)
 };
+
+/// Two doubles that the vector unit adds as one (GCC's vector extension: SSE2 or AVX, per clone).
+typedef double Pair __attribute__((vector_size(16)));
+
+/// p[0] += a[0], p[1] += a[1]: the sums of a particle's x and y components in one instruction.
+inline void add_pair(double* p, Pair a) {
+  Pair s;
+  std::memcpy(&s, p, sizeof s);
+  s += a;
+  std::memcpy(p, &s, sizeof s);
+}
+
+/// p[0] −= a[0], p[1] −= a[1].
+inline void subtract_pair(double* p, Pair a) {
+  Pair s;
+  std::memcpy(&s, p, sizeof s);
+  s -= a;
+  std::memcpy(p, &s, sizeof s);
+}
+
+/// Scratch rows d = x_β − x_α, v and ω of both ends for bonds first … first + l_end − 1, from l_begin.
+inline void gather_bonds(const GatherInput& in, std::size_t first, std::size_t l_begin, std::size_t l_end,
+                         Scratch& g) {
+  for (std::size_t l = l_begin; l < l_end; ++l) {
+    const std::size_t i = 3 * static_cast<std::size_t>(in.ia[first + l]);
+    const std::size_t j = 3 * static_cast<std::size_t>(in.ib[first + l]);
+    g.d0[l] = in.x[j] - in.x[i];
+    g.d1[l] = in.x[j + 1] - in.x[i + 1];
+    g.d2[l] = in.x[j + 2] - in.x[i + 2];
+    g.va0[l] = in.v[i];
+    g.va1[l] = in.v[i + 1];
+    g.va2[l] = in.v[i + 2];
+    g.vb0[l] = in.v[j];
+    g.vb1[l] = in.v[j + 1];
+    g.vb2[l] = in.v[j + 2];
+    g.wa0[l] = in.w[i];
+    g.wa1[l] = in.w[i + 1];
+    g.wa2[l] = in.w[i + 2];
+    g.wb0[l] = in.w[j];
+    g.wb1[l] = in.w[j + 1];
+    g.wb2[l] = in.w[j + 2];
+  }
+}
+
+/// The gather of a block (count ≤ kBlock bonds from `first`), in groups of four bonds so that the
+/// large-body prefetch (Prefetch) is tested once per group. Function multiversioning picks the version for the CPU at load time; both copy the
+/// same doubles (the only arithmetic, x_β − x_α, is one subtraction per component in either).
+__attribute__((target("default"))) void gather_block(const GatherInput& in, std::size_t first, std::size_t count,
+                                                      std::size_t end, const Prefetch* prefetch, Scratch& g) {
+  for (std::size_t l = 0; l < count; l += 4) {
+    if (prefetch) prefetch->fetch_group(in, first, l, end);
+    gather_bonds(in, first, l, std::min(l + 4, count), g);
+  }
+}
+
+#if defined(__x86_64__)
+#define DEMBREAK_AVX2 __attribute__((target("avx2"), always_inline)) inline
+
+/// The columns x, y, z of four particles' rows (x, y, z, –), each read as one 256-bit load with the
+/// fourth lane masked off (nothing past a particle's z is read): 4 loads and 7 shuffles.
+DEMBREAK_AVX2 void load_columns(const double* p, std::size_t k0, std::size_t k1, std::size_t k2, std::size_t k3,
+                                __m256d& c0, __m256d& c1, __m256d& c2) {
+  const __m256i xyz = _mm256_setr_epi64x(-1, -1, -1, 0);
+  const __m256d r0 = _mm256_maskload_pd(p + k0, xyz), r1 = _mm256_maskload_pd(p + k1, xyz);
+  const __m256d r2 = _mm256_maskload_pd(p + k2, xyz), r3 = _mm256_maskload_pd(p + k3, xyz);
+  const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);  // x0 x1 z0 z1, y0 y1 – –
+  const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
+  c0 = _mm256_permute2f128_pd(t0, t2, 0x20);
+  c1 = _mm256_permute2f128_pd(t1, t3, 0x20);
+  c2 = _mm256_permute2f128_pd(t0, t2, 0x31);
+}
+
+/// Four particles' rows of p, as columns, into o0, o1, o2 at l.
+DEMBREAK_AVX2 void copy_columns(const double* p, std::size_t k0, std::size_t k1, std::size_t k2, std::size_t k3,
+                                double* o0, double* o1, double* o2, std::size_t l) {
+  __m256d c0, c1, c2;
+  load_columns(p, k0, k1, k2, k3, c0, c1, c2);
+  _mm256_storeu_pd(o0 + l, c0);
+  _mm256_storeu_pd(o1 + l, c1);
+  _mm256_storeu_pd(o2 + l, c2);
+}
+
+/// AVX2: four bonds at a time, their particles' rows transposed to the scratch's columns in
+/// registers, the columns stored whole: about half the scalar gather's instructions.
+__attribute__((target("avx2"))) void gather_block(const GatherInput& in, std::size_t first, std::size_t count,
+                                                   std::size_t end, const Prefetch* prefetch, Scratch& g) {
+  std::size_t l = 0;
+  for (; l + 4 <= count; l += 4) {
+    if (prefetch) prefetch->fetch_group(in, first, l, end);
+    const std::uint32_t* a = in.ia + first + l;
+    const std::uint32_t* b = in.ib + first + l;
+    const std::size_t i0 = 3 * std::size_t{a[0]}, i1 = 3 * std::size_t{a[1]}, i2 = 3 * std::size_t{a[2]},
+                      i3 = 3 * std::size_t{a[3]};
+    const std::size_t j0 = 3 * std::size_t{b[0]}, j1 = 3 * std::size_t{b[1]}, j2 = 3 * std::size_t{b[2]},
+                      j3 = 3 * std::size_t{b[3]};
+    __m256d xa0, xa1, xa2, xb0, xb1, xb2;
+    load_columns(in.x, i0, i1, i2, i3, xa0, xa1, xa2);
+    load_columns(in.x, j0, j1, j2, j3, xb0, xb1, xb2);
+    _mm256_storeu_pd(g.d0 + l, _mm256_sub_pd(xb0, xa0));
+    _mm256_storeu_pd(g.d1 + l, _mm256_sub_pd(xb1, xa1));
+    _mm256_storeu_pd(g.d2 + l, _mm256_sub_pd(xb2, xa2));
+    copy_columns(in.v, i0, i1, i2, i3, g.va0, g.va1, g.va2, l);
+    copy_columns(in.v, j0, j1, j2, j3, g.vb0, g.vb1, g.vb2, l);
+    copy_columns(in.w, i0, i1, i2, i3, g.wa0, g.wa1, g.wa2, l);
+    copy_columns(in.w, j0, j1, j2, j3, g.wb0, g.wb1, g.wb2, l);
+  }
+  if (l < count) {
+    if (prefetch) prefetch->fetch_group(in, first, l, end);
+    gather_bonds(in, first, l, count, g);
+  }
+}
+#undef DEMBREAK_AVX2
+#endif
 }  // namespace
 
 __attribute__((target_clones("avx512f", "avx2", "default"))) void advance_bonds(
@@ -253,46 +391,18 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void advance_bonds(
   const double c_bend = s.tension_bending;
   Scratch g;
 
-  // Software prefetch for a body whose state outgrows the caches (see ColumnPrefetch).
-  const bool prefetch = s.size() >= kPrefetchFromBonds;
-  const ColumnPrefetch columns({fx0, fx1, fx2, fy0, fy1, fy2, FA0, FA1, FA2, MA0, MA1, MA2, MB1, MB2, ratio, half_work, spin},
-                               {inv_area, r_over_i, axial, torsional, ka, kb, kc, kd, inv_st, inv_sc, inv_ss, alive}, ia, ib,
-                               direct);
+  // Software prefetch for a body whose state outgrows the caches (see Prefetch).
+  const Prefetch columns({fx0, fx1, fx2, fy0, fy1, fy2, FA0, FA1, FA2, MA0, MA1, MA2, MB1, MB2, ratio, half_work, spin},
+                         {inv_area, r_over_i, axial, torsional, ka, kb, kc, kd, inv_st, inv_sc, inv_ss, alive}, ia, ib,
+                         direct, SF, ST);
+  const Prefetch* prefetch = s.size() >= kPrefetchFromBonds ? &columns : nullptr;
+  const GatherInput in{X, V, W, ia, ib};
 
   for (std::size_t block = begin; block < end; block += kBlock) {
     const std::size_t count = std::min(kBlock, end - block);
     double* __restrict u[12];
     for (int q = 0; q < 12; ++q) u[q] = g.u[q];
-    for (std::size_t l = 0; l < count; ++l) {
-      const std::size_t i = 3 * static_cast<std::size_t>(ia[block + l]);
-      const std::size_t j = 3 * static_cast<std::size_t>(ib[block + l]);
-      if (prefetch) {
-        if (block + kColumnLead < end) columns.fetch(block + kColumnLead, l);
-        if (block + l + kParticleLead < end) {
-          const std::size_t jn = 3 * static_cast<std::size_t>(ib[block + l + kParticleLead]);
-          __builtin_prefetch(X + jn, 0, 3);
-          __builtin_prefetch(V + jn, 0, 3);
-          __builtin_prefetch(W + jn, 0, 3);
-          __builtin_prefetch(SF + jn, 1, 3);
-          __builtin_prefetch(ST + jn, 1, 3);
-        }
-      }
-      g.d0[l] = X[j] - X[i];
-      g.d1[l] = X[j + 1] - X[i + 1];
-      g.d2[l] = X[j + 2] - X[i + 2];
-      g.va0[l] = V[i];
-      g.va1[l] = V[i + 1];
-      g.va2[l] = V[i + 2];
-      g.vb0[l] = V[j];
-      g.vb1[l] = V[j + 1];
-      g.vb2[l] = V[j + 2];
-      g.wa0[l] = W[i];
-      g.wa1[l] = W[i + 1];
-      g.wa2[l] = W[i + 2];
-      g.wb0[l] = W[j];
-      g.wb1[l] = W[j + 1];
-      g.wb2[l] = W[j + 2];
-    }
+    gather_block(in, block, count, end, prefetch, g);
 
     // Pass 1 (ebpm::advance, first half): the new axis x̂ = normalise(x_β − x_α), the mid-step
     // axis, the half spin, ŷ carried to mid-step, ẑ_mid, and Δu = (Δd, Δθ) of both ends
@@ -436,7 +546,34 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void advance_bonds(
     // The scatter, serial in bond order: each end load added to its particle's sums (or deferred
     // to the caller when an earlier range owns that particle), and the bonds the break scan needs.
     // A bond that applies no load adds nothing (a sum that starts at +0 is never −0, so adding +0
-    // would not change it).
+    // would not change it). A block whose bonds' ends all belong to this range (all of them with
+    // one thread) takes a copy of the loop without the ownership tests and the deferral.
+    unsigned owned = 3;
+    for (std::size_t l = 0; l < count; ++l) owned &= direct[block + l];
+    if (owned == 3) {
+      for (std::size_t l = 0; l < count; ++l) {
+        const std::size_t k = block + l;
+        if (g.loads[l] == 0.0) {
+          if (alive[k] != 0.0) out.candidates->push_back(static_cast<std::uint32_t>(k));
+          continue;
+        }
+        double* Fa = SF + 3 * static_cast<std::size_t>(ia[k]);
+        double* Ta = ST + 3 * static_cast<std::size_t>(ia[k]);
+        double* Fb = SF + 3 * static_cast<std::size_t>(ib[k]);
+        double* Tb = ST + 3 * static_cast<std::size_t>(ib[k]);
+        const Pair f01 = {g.o[0][l], g.o[1][l]};
+        const double f2 = g.o[2][l];
+        add_pair(Fa, f01);
+        Fa[2] += f2;
+        add_pair(Ta, Pair{g.o[3][l], g.o[4][l]});
+        Ta[2] += g.o[5][l];
+        subtract_pair(Fb, f01);
+        Fb[2] -= f2;
+        add_pair(Tb, Pair{g.o[6][l], g.o[7][l]});
+        Tb[2] += g.o[8][l];
+      }
+      continue;
+    }
     for (std::size_t l = 0; l < count; ++l) {
       const std::size_t k = block + l;
       if (g.loads[l] == 0.0) {  // a live bond that applies no load has ratio ≥ 1: breaking, or flagged

@@ -628,7 +628,7 @@ void Engine::wall_contact(std::size_t w, std::size_t i, double increment_dt, Vec
 void Engine::gather_kick(bool kick, double increment_dt) {
   const double h = 0.5 * dt_;
   const auto n = static_cast<std::ptrdiff_t>(x_.size());
-  const bool pf = terms_.pw_friction, pr = terms_.pw_rolling, pp_rolling = terms_.pp_rolling;
+  const bool pf = terms_.pw_friction, pr = terms_.pw_rolling, pp_rolling = terms_.pp_rolling, gravity = terms_.gravity;
   const std::size_t walls = walls_.size(), np = x_.size();
   bool bad = false;
   // Each thread takes one contiguous range of spheres for two loops: the per-sphere sums, then
@@ -667,7 +667,8 @@ void Engine::gather_kick(bool kick, double increment_dt) {
       else if (pr) wall_contact<false, true>(wl, p, increment_dt, f, t, roll);
       else wall_contact<false, false>(wl, p, increment_dt, f, t, roll);
     }
-    f += m_[i] * gravity_;
+    // Without gravity m g = +0, which would change no sum (one that starts at +0 is never −0).
+    if (gravity) f += m_[i] * gravity_;
     // The ω every rolling torque on i was computed with (predicted from the previous torque);
     // only for a sphere with rolling contacts (most of a bonded body's have none).
     const bool rolls = roll != 0;  // only a sphere with rolling contacts has a nonzero Σ c
@@ -691,8 +692,9 @@ void Engine::gather_kick(bool kick, double increment_dt) {
     }
   }
   // The second half kick, v ← v + (½Δt/m) F (kick_drift's factors), and the non-finite state:
-  // 0·x is NaN exactly when x is ±inf or NaN, and a sum of ±0 is ±0 (products and a sum that
-  // vectorise, where allFinite branches per component).
+  // 0·s is NaN exactly when s is ±inf or NaN, and s = ((f + t) + (x + v)) + ω is when one of
+  // them is (or, harmlessly, when finite ones sum past 1.8e308; sums that vectorise, where
+  // allFinite branches per component).
   {
     const std::ptrdiff_t lo = 3 * first, hi = 3 * last;
     double *__restrict v = v_.data()->data(), *__restrict w = w_.data()->data();
@@ -704,11 +706,11 @@ void Engine::gather_kick(bool kick, double increment_dt) {
       for (std::ptrdiff_t j = lo; j < hi; ++j) {
         v[j] += kv[j] * f[j];
         w[j] += kw[j] * t[j];
-        zero += 0.0 * f[j] + 0.0 * t[j] + 0.0 * x[j] + 0.0 * v[j] + 0.0 * w[j];
+        zero += 0.0 * (((f[j] + t[j]) + (x[j] + v[j])) + w[j]);
       }
     } else {
 #pragma omp simd reduction(+ : zero)
-      for (std::ptrdiff_t j = lo; j < hi; ++j) zero += 0.0 * f[j] + 0.0 * t[j] + 0.0 * x[j] + 0.0 * v[j] + 0.0 * w[j];
+      for (std::ptrdiff_t j = lo; j < hi; ++j) zero += 0.0 * (((f[j] + t[j]) + (x[j] + v[j])) + w[j]);
     }
     bad = bad || !(zero == 0.0);
   }

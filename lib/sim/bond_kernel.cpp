@@ -7,9 +7,7 @@
 #include <initializer_list>
 #include <limits>
 
-#if defined(__x86_64__)
-#include <immintrin.h>
-#endif
+#include "sim/simd_rows.hpp"
 
 namespace dembreak {
 
@@ -303,31 +301,8 @@ __attribute__((target("default"))) void gather_block(const GatherInput& in, std:
 }
 
 #if defined(__x86_64__)
-#define DEMBREAK_AVX2 __attribute__((target("avx2"), always_inline)) inline
-
-/// The columns x, y, z of four particles' rows (x, y, z, –), each read as one 256-bit load with the
-/// fourth lane masked off (nothing past a particle's z is read): 4 loads and 7 shuffles.
-DEMBREAK_AVX2 void load_columns(const double* p, std::size_t k0, std::size_t k1, std::size_t k2, std::size_t k3,
-                                __m256d& c0, __m256d& c1, __m256d& c2) {
-  const __m256i xyz = _mm256_setr_epi64x(-1, -1, -1, 0);
-  const __m256d r0 = _mm256_maskload_pd(p + k0, xyz), r1 = _mm256_maskload_pd(p + k1, xyz);
-  const __m256d r2 = _mm256_maskload_pd(p + k2, xyz), r3 = _mm256_maskload_pd(p + k3, xyz);
-  const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);  // x0 x1 z0 z1, y0 y1 – –
-  const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
-  c0 = _mm256_permute2f128_pd(t0, t2, 0x20);
-  c1 = _mm256_permute2f128_pd(t1, t3, 0x20);
-  c2 = _mm256_permute2f128_pd(t0, t2, 0x31);
-}
-
-/// Four particles' rows of p, as columns, into o0, o1, o2 at l.
-DEMBREAK_AVX2 void copy_columns(const double* p, std::size_t k0, std::size_t k1, std::size_t k2, std::size_t k3,
-                                double* o0, double* o1, double* o2, std::size_t l) {
-  __m256d c0, c1, c2;
-  load_columns(p, k0, k1, k2, k3, c0, c1, c2);
-  _mm256_storeu_pd(o0 + l, c0);
-  _mm256_storeu_pd(o1 + l, c1);
-  _mm256_storeu_pd(o2 + l, c2);
-}
+using simd_rows::copy_columns;
+using simd_rows::load_columns;
 
 /// AVX2: four bonds at a time, their particles' rows transposed to the scratch's columns in
 /// registers, the columns stored whole: about half the scalar gather's instructions.
@@ -358,7 +333,6 @@ __attribute__((target("avx2"))) void gather_block(const GatherInput& in, std::si
     gather_bonds(in, first, l, count, g);
   }
 }
-#undef DEMBREAK_AVX2
 #endif
 }  // namespace
 

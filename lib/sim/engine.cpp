@@ -11,6 +11,7 @@
 #include "core/format.hpp"
 #include "physics/tangential.hpp"
 #include "sim/adjacency.hpp"
+#include "sim/contact_kernel.hpp"
 #include "sim/deterministic.hpp"
 
 namespace dembreak {
@@ -492,70 +493,40 @@ void Engine::process_breaks() {
 
 template <bool Friction, bool Rolling>
 void Engine::contact_kernel(double increment_dt) {
-  const auto c = static_cast<std::ptrdiff_t>(ci_.size());
-#pragma omp parallel for schedule(static) num_threads(run_.threads) if (c >= run_.parallel_min)
-  for (std::ptrdiff_t k = 0; k < c; ++k) {
-    const std::uint32_t i = ci_[k], j = cj_[k];
-    const Vec3 d = x_[j] - x_[i];
-    const double dist = d.norm();
-    const double overlap = r_[i] + r_[j] - dist;
-    if (overlap <= 0) {  // apart: no force; the history ends and its spring energy is lost
-      diss_c_[k] = 0.5 * st_prev_[k] * xi_[k].squaredNorm();
-      xi_[k].setZero();
-      st_prev_[k] = power_prev_[k] = energy_c_[k] = 0;
-      cf_[k].setZero();
-      cti_[k].setZero();
-      ctj_[k].setZero();
-      if constexpr (Rolling) crolli_[k] = crollj_[k] = 0;
-      continue;
-    }
-    hm::Pair p = pp_;
-    p.R_star = r_[i] * r_[j] / (r_[i] + r_[j]);
-    p.m_star = m_[i] * m_[j] / (m_[i] + m_[j]);
-    const Vec3 n = d / dist;  // from i to j
-    // Predicted v(t+Δt), ω(t+Δt) for damping (v_pred_, w_pred_); v_, w_ hold the half-step values.
-    const Vec3 &vi = v_pred_[i], &vj = v_pred_[j];
-    const Vec3 &wi = w_pred_[i], &wj = w_pred_[j];
-    const double vn = (vj - vi).dot(n);
-    const hm::Normal N = hm::normal_force(p, overlap, vn);
-    Vec3 force = N.total * n;
-    hm::StepEnergy e;
-    e.power = -(N.total - N.elastic) * vn;  // dissipation rate of damping (and of clipping)
-    e.energy = 0.4 * N.elastic * overlap;   // 8/15 E* √R* δ^{5/2} = (2/5) F_el δ
-    const double li = r_[i] - 0.5 * overlap, lj = r_[j] - 0.5 * overlap;
-    Vec3 ti = Vec3::Zero(), tj = Vec3::Zero();
-    if constexpr (Friction) {
-      Vec3& xi = xi_[k];
-      // Carry ξ_t onto the new tangent plane, keeping its magnitude.
-      const double mag = xi.norm();
-      xi -= xi.dot(n) * n;
-      const double mag_new = xi.norm();
-      if (mag_new > 0) xi *= mag / mag_new;
-      auto slip = [&](const Vec3& a, const Vec3& b, const Vec3& oa, const Vec3& ob) {
-        const Vec3 rel = b - a;
-        return Vec3(rel - rel.dot(n) * n - (li * oa + lj * ob).cross(n));
-      };
-      const Vec3 ft = hm::tangential_step(p, overlap, N.total, increment_dt * slip(v_[i], v_[j], w_[i], w_[j]),
-                                          slip(vi, vj, wi, wj), xi, st_prev_[k], e);
-      force += ft;
-      ti = -li * n.cross(ft);
-      tj = -lj * n.cross(ft);
-    }
-    if constexpr (Rolling) {
-      const double ci = hm::rolling_coefficient(p.rolling_friction, N.total, li, wi, inertia_[i], dt_);
-      const double cj = hm::rolling_coefficient(p.rolling_friction, N.total, lj, wj, inertia_[j], dt_);
-      ti += hm::rolling_torque_of(ci, wi);
-      tj += hm::rolling_torque_of(cj, wj);
-      crolli_[k] = ci;  // its work is booked per particle in gather_kick
-      crollj_[k] = cj;
-    }
-    // Dissipation over the step: trapezoidal in the dissipation rate, plus the spring losses.
-    diss_c_[k] = e.loss + 0.5 * (power_prev_[k] + e.power) * increment_dt;
-    power_prev_[k] = e.power;
-    energy_c_[k] = e.energy;
-    cf_[k] = force;
-    cti_[k] = ti;
-    ctj_[k] = tj;
+  const std::size_t c = ci_.size();
+  ContactInput in;
+  in.x = x_.data()->data();
+  in.v = v_.data()->data();
+  in.w = w_.data()->data();
+  // Predicted v(t+Δt), ω(t+Δt) for damping (v_pred_, w_pred_); v_, w_ hold the half-step values.
+  in.v_pred = v_pred_.data()->data();
+  in.w_pred = w_pred_.data()->data();
+  in.radius = r_.data();
+  in.mass = m_.data();
+  in.inertia = inertia_.data();
+  in.i = ci_.data();
+  in.j = cj_.data();
+  in.pair = pp_;
+  in.dt = dt_;
+  in.increment_dt = increment_dt;
+  ContactState s;
+  s.xi = xi_.data()->data();
+  s.st_prev = st_prev_.data();
+  s.power_prev = power_prev_.data();
+  s.energy = energy_c_.data();
+  s.dissipated = diss_c_.data();
+  s.force = cf_.data()->data();
+  s.torque_i = cti_.data()->data();
+  s.torque_j = ctj_.data()->data();
+  s.roll_i = crolli_.data();  // its work is booked per particle in gather_kick
+  s.roll_j = crollj_.data();
+  // One contiguous range of pairs per thread; each pair's results are its own, so any split gives
+  // the same bits.
+  const int threads = static_cast<std::ptrdiff_t>(c) >= run_.parallel_min ? run_.threads : 1;
+#pragma omp parallel num_threads(threads)
+  {
+    const auto n = static_cast<std::size_t>(omp_get_num_threads()), me = static_cast<std::size_t>(omp_get_thread_num());
+    advance_contacts<Friction, Rolling>(in, s, c * me / n, c * (me + 1) / n);
   }
 }
 

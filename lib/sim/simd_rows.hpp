@@ -1,0 +1,58 @@
+#pragma once
+// Particle rows (x, y, z of a Vec3 array, 3 doubles each) to SIMD columns of four and back, in
+// AVX2 registers: the transposes the bond and contact kernels' gathers and copies do for four bonds
+// or pairs at a time. Only for functions compiled for AVX2 (target("avx2") or a clone of it): the
+// helpers are always_inline into them. They copy doubles and do no arithmetic, so a kernel that
+// uses them has the scalar copy's results.
+#if defined(__x86_64__)
+#include <immintrin.h>
+
+#include <cstddef>
+
+#define DEMBREAK_AVX2 __attribute__((target("avx2"), always_inline)) inline
+
+namespace dembreak::simd_rows {
+
+/// The columns x, y, z of four rows at p + k0 … p + k3, each read as one 256-bit load with the
+/// fourth lane masked off (nothing past a row's z is read): 4 loads and 7 shuffles.
+DEMBREAK_AVX2 void load_columns(const double* p, std::size_t k0, std::size_t k1, std::size_t k2, std::size_t k3,
+                                __m256d& c0, __m256d& c1, __m256d& c2) {
+  const __m256i xyz = _mm256_setr_epi64x(-1, -1, -1, 0);
+  const __m256d r0 = _mm256_maskload_pd(p + k0, xyz), r1 = _mm256_maskload_pd(p + k1, xyz);
+  const __m256d r2 = _mm256_maskload_pd(p + k2, xyz), r3 = _mm256_maskload_pd(p + k3, xyz);
+  const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);  // x0 x1 z0 z1, y0 y1 – –
+  const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
+  c0 = _mm256_permute2f128_pd(t0, t2, 0x20);
+  c1 = _mm256_permute2f128_pd(t1, t3, 0x20);
+  c2 = _mm256_permute2f128_pd(t0, t2, 0x31);
+}
+
+/// Four rows of p, as columns, into o0, o1, o2 at l.
+DEMBREAK_AVX2 void copy_columns(const double* p, std::size_t k0, std::size_t k1, std::size_t k2, std::size_t k3,
+                                double* o0, double* o1, double* o2, std::size_t l) {
+  __m256d c0, c1, c2;
+  load_columns(p, k0, k1, k2, k3, c0, c1, c2);
+  _mm256_storeu_pd(o0 + l, c0);
+  _mm256_storeu_pd(o1 + l, c1);
+  _mm256_storeu_pd(o2 + l, c2);
+}
+
+/// The inverse for four consecutive rows: the columns i0, i1, i2 at l (x, y, z of rows 0–3) written
+/// as the 12 doubles from p (x0 y0 z0 x1 … z3). Nothing outside the 12 is written.
+DEMBREAK_AVX2 void store_rows(const double* i0, const double* i1, const double* i2, std::size_t l, double* p) {
+  const __m256d c0 = _mm256_loadu_pd(i0 + l), c1 = _mm256_loadu_pd(i1 + l), c2 = _mm256_loadu_pd(i2 + l);
+  const __m256d t0 = _mm256_unpacklo_pd(c0, c1), t1 = _mm256_unpackhi_pd(c0, c1);  // x0 y0 x2 y2, x1 y1 x3 y3
+  const __m256d t2 = _mm256_unpacklo_pd(c2, c2), t3 = _mm256_unpackhi_pd(c2, c2);  // z0 z0 z2 z2, z1 z1 z3 z3
+  const __m256d r0 = _mm256_permute2f128_pd(t0, t2, 0x20), r1 = _mm256_permute2f128_pd(t1, t3, 0x20);
+  const __m256d r2 = _mm256_permute2f128_pd(t0, t2, 0x31), r3 = _mm256_permute2f128_pd(t1, t3, 0x31);
+  // Rows in order, each 256-bit store's fourth lane overwritten by the next row; the last row's
+  // x, y as 128 bits and its z alone.
+  _mm256_storeu_pd(p, r0);
+  _mm256_storeu_pd(p + 3, r1);
+  _mm256_storeu_pd(p + 6, r2);
+  _mm_storeu_pd(p + 9, _mm256_castpd256_pd128(r3));
+  _mm_store_sd(p + 11, _mm256_extractf128_pd(r3, 1));
+}
+
+}  // namespace dembreak::simd_rows
+#endif

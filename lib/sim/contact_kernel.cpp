@@ -116,34 +116,69 @@ __attribute__((always_inline)) inline double rolling_coefficient(double mu_r, do
   return (w == 0) | (normal_total <= 0) ? 0.0 : magnitude / w;
 }
 
-/// One block's pairs, a column per component: what the lanes read (gathered) and write (stored
-/// back to the per-pair arrays after the lanes).
+/// One block's touching pairs, a column per component: what the lanes read (gathered) and write
+/// (stored back to the per-pair arrays after the lanes). Column l holds pair k[l].
 struct Scratch {
+  std::size_t k[kBlock];                 // the pair
   double d[3][kBlock];                   // x_j − x_i
+  double dist[kBlock];                   // |x_j − x_i|
   double vi[3][kBlock], vj[3][kBlock];   // half-step v
   double wi[3][kBlock], wj[3][kBlock];   // half-step ω
   double pvi[3][kBlock], pvj[3][kBlock]; // predicted v
   double pwi[3][kBlock], pwj[3][kBlock]; // predicted ω
   double ri[kBlock], rj[kBlock], mi[kBlock], mj[kBlock], ii[kBlock], ij[kBlock];
   double xi[3][kBlock];                  // ξ_t in, and out
+  double st_prev[kBlock], power_prev[kBlock];
   double f[3][kBlock], ti[3][kBlock], tj[3][kBlock];
   double diss[kBlock], power[kBlock], held[kBlock], st[kBlock], ci[kBlock], cj[kBlock];
-  double lost[kBlock];   // an apart pair's ½ S_t |ξ_t|²
-  double apart[kBlock];  // 1 or 0 (a bool among the doubles would stop the vectoriser)
 };
 
-/// The scalar gather of pairs [l_begin, l_end) of the block from `first`: the particles' rows into
-/// the scratch's columns (x_j − x_i for the positions), and ξ_t.
-inline void gather_pairs(const ContactInput& in, const double* xi, std::size_t first, std::size_t l_begin,
-                         std::size_t l_end, bool friction, bool rolling, Scratch& g) {
+/// The apart pairs of [first, first + count) settled at once, as the scalar law does: no force,
+/// the history ends and its spring energy ½ S_t |ξ_t|² is dissipated. The touching ones are
+/// listed in g.k, with x_j − x_i, its length and the radii (the same operations as the scalar law's
+/// test, so the same pairs touch); returns how many touch. In a bonded body most pairs in the
+/// neighbour list do not touch, and this keeps them out of the lanes.
+inline std::size_t sort_out_apart(const ContactInput& in, const ContactState& s, std::size_t first,
+                                  std::size_t count, bool rolling, Scratch& g) {
+  std::size_t m = 0;
+  for (std::size_t k = first; k < first + count; ++k) {
+    const std::uint32_t i = in.i[k], j = in.j[k];
+    const double d0 = in.x[3 * j] - in.x[3 * i], d1 = in.x[3 * j + 1] - in.x[3 * i + 1],
+                 d2 = in.x[3 * j + 2] - in.x[3 * i + 2];
+    const double dist = std::sqrt(dot3(d0, d1, d2, d0, d1, d2));
+    const double ri = in.radius[i], rj = in.radius[j];
+    if (ri + rj - dist > 0) {
+      g.k[m] = k;
+      g.d[0][m] = d0;
+      g.d[1][m] = d1;
+      g.d[2][m] = d2;
+      g.dist[m] = dist;
+      g.ri[m] = ri;
+      g.rj[m] = rj;
+      ++m;
+      continue;
+    }
+    double* xi = s.xi + 3 * k;
+    s.dissipated[k] = 0.5 * s.st_prev[k] * dot3(xi[0], xi[1], xi[2], xi[0], xi[1], xi[2]);
+    xi[0] = xi[1] = xi[2] = 0;
+    s.st_prev[k] = s.power_prev[k] = s.energy[k] = 0;
+    for (int c = 0; c < 3; ++c) s.force[3 * k + c] = s.torque_i[3 * k + c] = s.torque_j[3 * k + c] = 0;
+    if (rolling) s.roll_i[k] = s.roll_j[k] = 0;
+  }
+  return m;
+}
+
+/// The scalar gather of the touching pairs [l_begin, l_end): the particles' rows into the
+/// scratch's columns, and ξ_t.
+inline void gather_pairs(const ContactInput& in, const double* xi, std::size_t l_begin, std::size_t l_end,
+                         bool friction, bool rolling, Scratch& g) {
   for (std::size_t l = l_begin; l < l_end; ++l) {
-    const std::size_t i = 3 * static_cast<std::size_t>(in.i[first + l]);
-    const std::size_t j = 3 * static_cast<std::size_t>(in.j[first + l]);
+    const std::size_t i = 3 * static_cast<std::size_t>(in.i[g.k[l]]);
+    const std::size_t j = 3 * static_cast<std::size_t>(in.j[g.k[l]]);
     for (int c = 0; c < 3; ++c) {
-      g.d[c][l] = in.x[j + c] - in.x[i + c];
       g.pvi[c][l] = in.v_pred[i + c];
       g.pvj[c][l] = in.v_pred[j + c];
-      g.xi[c][l] = xi[3 * (first + l) + c];
+      g.xi[c][l] = xi[3 * g.k[l] + c];
       if (friction) {
         g.vi[c][l] = in.v[i + c];
         g.vj[c][l] = in.v[j + c];
@@ -158,26 +193,29 @@ inline void gather_pairs(const ContactInput& in, const double* xi, std::size_t f
   }
 }
 
-/// Each pair's scalars r, m (and I with rolling friction) of both particles.
-inline void gather_scalars(const ContactInput& in, std::size_t first, std::size_t count, bool rolling, Scratch& g) {
+/// Each touching pair's scalars: m (and I with rolling friction) of both particles, S_t and the
+/// damping power of the last step.
+inline void gather_scalars(const ContactInput& in, const ContactState& s, std::size_t count, bool rolling,
+                           Scratch& g) {
   for (std::size_t l = 0; l < count; ++l) {
-    const std::uint32_t i = in.i[first + l], j = in.j[first + l];
-    g.ri[l] = in.radius[i];
-    g.rj[l] = in.radius[j];
+    const std::size_t k = g.k[l];
+    const std::uint32_t i = in.i[k], j = in.j[k];
     g.mi[l] = in.mass[i];
     g.mj[l] = in.mass[j];
     if (rolling) {
       g.ii[l] = in.inertia[i];
       g.ij[l] = in.inertia[j];
     }
+    g.st_prev[l] = s.st_prev[k];
+    g.power_prev[l] = s.power_prev[k];
   }
 }
 
-/// The scalar copy of the block's per-pair vectors from the scratch's columns back to their rows.
-inline void store_pairs(const Scratch& g, std::size_t first, std::size_t l_begin, std::size_t l_end,
-                        const ContactState& s) {
+/// The scalar copy of the touching pairs' results [l_begin, l_end) from the scratch's columns back
+/// to their rows.
+inline void store_pairs(const Scratch& g, std::size_t l_begin, std::size_t l_end, const ContactState& s) {
   for (std::size_t l = l_begin; l < l_end; ++l) {
-    const std::size_t k = 3 * (first + l);
+    const std::size_t k = 3 * g.k[l];
     for (int c = 0; c < 3; ++c) {
       s.force[k + c] = g.f[c][l];
       s.torque_i[k + c] = g.ti[c][l];
@@ -187,48 +225,54 @@ inline void store_pairs(const Scratch& g, std::size_t first, std::size_t l_begin
   }
 }
 
-/// The gather of a block (count ≤ kBlock pairs from `first`). Function multiversioning picks the
-/// version for the CPU at load time; both copy the same doubles (the only arithmetic, x_j − x_i,
-/// is one subtraction per component in either).
-__attribute__((target("default"))) void gather_block(const ContactInput& in, const double* xi, std::size_t first,
-                                                      std::size_t count, bool friction, bool rolling, Scratch& g) {
-  gather_pairs(in, xi, first, 0, count, friction, rolling, g);
-  gather_scalars(in, first, count, rolling, g);
+/// Each touching pair's scalar results.
+inline void store_scalars(const Scratch& g, std::size_t count, bool rolling, const ContactState& s) {
+  for (std::size_t l = 0; l < count; ++l) {
+    const std::size_t k = g.k[l];
+    s.dissipated[k] = g.diss[l];
+    s.power_prev[k] = g.power[l];
+    s.energy[k] = g.held[l];
+    s.st_prev[k] = g.st[l];
+    if (rolling) {
+      s.roll_i[k] = g.ci[l];
+      s.roll_j[k] = g.cj[l];
+    }
+  }
 }
 
-/// The results' rows back from the scratch (the per-pair scalars are written by the lanes' loop).
-__attribute__((target("default"))) void store_block(const Scratch& g, std::size_t first, std::size_t count,
+/// The gather of a block's count touching pairs (g.k). Function multiversioning picks the
+/// version for the CPU at load time; both copy the same doubles.
+__attribute__((target("default"))) void gather_block(const ContactInput& in, const ContactState& s,
+                                                      std::size_t count, bool friction, bool rolling, Scratch& g) {
+  gather_pairs(in, s.xi, 0, count, friction, rolling, g);
+  gather_scalars(in, s, count, rolling, g);
+}
+
+/// The touching pairs' results back from the scratch.
+__attribute__((target("default"))) void store_block(const Scratch& g, std::size_t count, bool rolling,
                                                      const ContactState& s) {
-  store_pairs(g, first, 0, count, s);
+  store_pairs(g, 0, count, s);
+  store_scalars(g, count, rolling, s);
 }
 
 #if defined(__x86_64__)
 using simd_rows::copy_columns;
-using simd_rows::load_columns;
 using simd_rows::store_rows;
 
 /// AVX2: four pairs at a time, their particles' rows transposed to the scratch's columns in
 /// registers (sim/simd_rows.hpp).
-__attribute__((target("avx2"))) void gather_block(const ContactInput& in, const double* xi, std::size_t first,
+__attribute__((target("avx2"))) void gather_block(const ContactInput& in, const ContactState& s,
                                                    std::size_t count, bool friction, bool rolling, Scratch& g) {
   std::size_t l = 0;
   for (; l + 4 <= count; l += 4) {
-    const std::uint32_t* a = in.i + first + l;
-    const std::uint32_t* b = in.j + first + l;
-    const std::size_t i0 = 3 * std::size_t{a[0]}, i1 = 3 * std::size_t{a[1]}, i2 = 3 * std::size_t{a[2]},
-                      i3 = 3 * std::size_t{a[3]};
-    const std::size_t j0 = 3 * std::size_t{b[0]}, j1 = 3 * std::size_t{b[1]}, j2 = 3 * std::size_t{b[2]},
-                      j3 = 3 * std::size_t{b[3]};
-    __m256d xa0, xa1, xa2, xb0, xb1, xb2;
-    load_columns(in.x, i0, i1, i2, i3, xa0, xa1, xa2);
-    load_columns(in.x, j0, j1, j2, j3, xb0, xb1, xb2);
-    _mm256_storeu_pd(g.d[0] + l, _mm256_sub_pd(xb0, xa0));
-    _mm256_storeu_pd(g.d[1] + l, _mm256_sub_pd(xb1, xa1));
-    _mm256_storeu_pd(g.d[2] + l, _mm256_sub_pd(xb2, xa2));
+    const std::size_t* k = g.k + l;
+    const std::size_t i0 = 3 * std::size_t{in.i[k[0]]}, i1 = 3 * std::size_t{in.i[k[1]]},
+                      i2 = 3 * std::size_t{in.i[k[2]]}, i3 = 3 * std::size_t{in.i[k[3]]};
+    const std::size_t j0 = 3 * std::size_t{in.j[k[0]]}, j1 = 3 * std::size_t{in.j[k[1]]},
+                      j2 = 3 * std::size_t{in.j[k[2]]}, j3 = 3 * std::size_t{in.j[k[3]]};
     copy_columns(in.v_pred, i0, i1, i2, i3, g.pvi[0], g.pvi[1], g.pvi[2], l);
     copy_columns(in.v_pred, j0, j1, j2, j3, g.pvj[0], g.pvj[1], g.pvj[2], l);
-    const std::size_t k = 3 * (first + l);
-    copy_columns(xi, k, k + 3, k + 6, k + 9, g.xi[0], g.xi[1], g.xi[2], l);
+    copy_columns(s.xi, 3 * k[0], 3 * k[1], 3 * k[2], 3 * k[3], g.xi[0], g.xi[1], g.xi[2], l);
     if (friction) {
       copy_columns(in.v, i0, i1, i2, i3, g.vi[0], g.vi[1], g.vi[2], l);
       copy_columns(in.v, j0, j1, j2, j3, g.vj[0], g.vj[1], g.vj[2], l);
@@ -240,21 +284,23 @@ __attribute__((target("avx2"))) void gather_block(const ContactInput& in, const 
       copy_columns(in.w_pred, j0, j1, j2, j3, g.pwj[0], g.pwj[1], g.pwj[2], l);
     }
   }
-  gather_pairs(in, xi, first, l, count, friction, rolling, g);
-  gather_scalars(in, first, count, rolling, g);
+  gather_pairs(in, s.xi, l, count, friction, rolling, g);
+  gather_scalars(in, s, count, rolling, g);
 }
 
-__attribute__((target("avx2"))) void store_block(const Scratch& g, std::size_t first, std::size_t count,
+__attribute__((target("avx2"))) void store_block(const Scratch& g, std::size_t count, bool rolling,
                                                   const ContactState& s) {
   std::size_t l = 0;
   for (; l + 4 <= count; l += 4) {
-    const std::size_t k = 3 * (first + l);
-    store_rows(g.f[0], g.f[1], g.f[2], l, s.force + k);
-    store_rows(g.ti[0], g.ti[1], g.ti[2], l, s.torque_i + k);
-    store_rows(g.tj[0], g.tj[1], g.tj[2], l, s.torque_j + k);
-    store_rows(g.xi[0], g.xi[1], g.xi[2], l, s.xi + k);
+    const std::size_t* k = g.k + l;
+    const std::size_t k0 = 3 * k[0], k1 = 3 * k[1], k2 = 3 * k[2], k3 = 3 * k[3];
+    store_rows(g.f[0], g.f[1], g.f[2], l, s.force, k0, k1, k2, k3);
+    store_rows(g.ti[0], g.ti[1], g.ti[2], l, s.torque_i, k0, k1, k2, k3);
+    store_rows(g.tj[0], g.tj[1], g.tj[2], l, s.torque_j, k0, k1, k2, k3);
+    store_rows(g.xi[0], g.xi[1], g.xi[2], l, s.xi, k0, k1, k2, k3);
   }
-  store_pairs(g, first, l, count, s);
+  store_pairs(g, l, count, s);
+  store_scalars(g, count, rolling, s);
 }
 #endif
 
@@ -272,24 +318,16 @@ __attribute__((always_inline)) inline void contact_lanes(const ContactInput& in,
   // A bool here would be mixed with the loop's double masks, which GCC 12 cannot convert in lanes.
   const double floor = in.pair.clip_normal_force ? 0.0 : -std::numeric_limits<double>::infinity();
   const double dt = in.dt, inc = in.increment_dt;
-  double* __restrict st_prev = s.st_prev;
-  double* __restrict power_prev = s.power_prev;
-  double* __restrict energy = s.energy;
-  double* __restrict dissipated = s.dissipated;
-  double* __restrict roll_i = s.roll_i;
-  double* __restrict roll_j = s.roll_j;
   for (std::size_t block = begin; block < end; block += kBlock) {
-    const std::size_t count = std::min(kBlock, end - block);
-    gather_block(in, s.xi, block, count, Friction, Rolling, g);
+    const std::size_t count = sort_out_apart(in, s, block, std::min(kBlock, end - block), Rolling, g);
+    gather_block(in, s, count, Friction, Rolling, g);
 
 #pragma omp simd
     for (std::size_t l = 0; l < count; ++l) {
-      const std::size_t k = block + l;
       const double d0 = g.d[0][l], d1 = g.d[1][l], d2 = g.d[2][l];
-      const double dist = std::sqrt(dot3(d0, d1, d2, d0, d1, d2));
+      const double dist = g.dist[l];
       const double ri = g.ri[l], rj = g.rj[l];
       const double overlap = ri + rj - dist;
-      const bool apart = overlap <= 0;
       const double R_star = ri * rj / (ri + rj);
       const double m_star = g.mi[l] * g.mj[l] / (g.mi[l] + g.mj[l]);
       const double n0 = d0 / dist, n1 = d1 / dist, n2 = d2 / dist;
@@ -310,7 +348,7 @@ __attribute__((always_inline)) inline void contact_lanes(const ContactInput& in,
       double held = 0.4 * N.elastic * overlap;
       const double li = ri - 0.5 * overlap, lj = rj - 0.5 * overlap;
       double ti0 = 0, ti1 = 0, ti2 = 0, tj0 = 0, tj1 = 0, tj2 = 0;
-      const double old_st = st_prev[k];
+      const double old_st = g.st_prev[l];
       double new_st = old_st;
       const double x0 = g.xi[0][l], x1 = g.xi[1][l], x2 = g.xi[2][l];
       double xn0 = x0, xn1 = x1, xn2 = x2;  // without friction a touching pair keeps its ξ_t
@@ -384,14 +422,11 @@ __attribute__((always_inline)) inline void contact_lanes(const ContactInput& in,
         tj1 += cj == 0 ? 0.0 : -cj * b1;
         tj2 += cj == 0 ? 0.0 : -cj * b2;
       }
-      // The touching pair's results; an apart pair's are chosen in the copy-out below (a select
-      // here lets GCC turn the whole law into a branch, and the loop would not vectorise).
-      g.diss[l] = loss + 0.5 * (power_prev[k] + power) * inc;
+      // The touching pair's results, to the columns (stored to the pairs' rows after the loop).
+      g.diss[l] = loss + 0.5 * (g.power_prev[l] + power) * inc;
       g.power[l] = power;
       g.held[l] = held;
       g.st[l] = new_st;
-      g.lost[l] = 0.5 * old_st * dot3(x0, x1, x2, x0, x1, x2);
-      g.apart[l] = apart ? 1.0 : 0.0;
       g.f[0][l] = f0;
       g.f[1][l] = f1;
       g.f[2][l] = f2;
@@ -408,27 +443,7 @@ __attribute__((always_inline)) inline void contact_lanes(const ContactInput& in,
       g.cj[l] = cj;
     }
 
-    // Back to the per-pair arrays; an apart pair: no force, its history ends and its spring
-    // energy ½ S_t |ξ_t|² is lost.
-    for (std::size_t l = 0; l < count; ++l) {
-      const std::size_t k = block + l;
-      const bool a = g.apart[l] != 0.0;
-      dissipated[k] = a ? g.lost[l] : g.diss[l];
-      power_prev[k] = a ? 0.0 : g.power[l];
-      energy[k] = a ? 0.0 : g.held[l];
-      st_prev[k] = a ? 0.0 : g.st[l];
-      if constexpr (Rolling) {
-        roll_i[k] = a ? 0.0 : g.ci[l];
-        roll_j[k] = a ? 0.0 : g.cj[l];
-      }
-      for (int c = 0; c < 3; ++c) {
-        g.f[c][l] = a ? 0.0 : g.f[c][l];
-        g.ti[c][l] = a ? 0.0 : g.ti[c][l];
-        g.tj[c][l] = a ? 0.0 : g.tj[c][l];
-        g.xi[c][l] = a ? 0.0 : g.xi[c][l];
-      }
-    }
-    store_block(g, block, count, s);
+    store_block(g, count, Rolling, s);
   }
 }
 

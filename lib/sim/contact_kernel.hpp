@@ -1,12 +1,14 @@
 #pragma once
 // The particle–particle contact loop of the engine in SIMD lanes (docs/physics.md "Contacts";
-// bench/README.md "The contact kernel"), the bond kernel's treatment for the Hertz–Mindlin law: a
-// block of pairs is gathered into contiguous scratch, one pair per lane, every branch of the scalar
-// law (apart or touching, a zero tangential spring, Coulomb sliding, a body that does not spin, a
-// clipped normal force) a select, and the results written back. Every lane does exactly the
-// floating-point operations of advance_contact_scalar (the hm:: functions and Eigen's orders), so
-// the results are bitwise those of the scalar law on any instruction set (the build turns off FMA
-// contraction); tests/unit/sim_contact_kernel.cpp compares the two bit for bit.
+// bench/README.md, session 9), the bond kernel's treatment for the Hertz–Mindlin law. Per block of
+// 64 pairs of the neighbour list: the pairs that do not touch are settled first (no force, their
+// history ends), since in a bonded body they are most of the list; the touching ones are gathered
+// into contiguous scratch, one pair per lane, and every branch of the scalar law (a zero tangential
+// spring, Coulomb sliding, a body that does not spin, a clipped normal force) is a select; the
+// results are written back. Every lane does exactly the floating-point operations of
+// advance_contact_scalar (the hm:: functions and Eigen's orders), so the results are bitwise those
+// of the scalar law on any instruction set (the build turns off FMA contraction);
+// tests/unit/sim_contact_kernel.cpp compares the two bit for bit.
 #include <cstddef>
 #include <cstdint>
 

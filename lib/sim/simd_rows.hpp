@@ -37,21 +37,21 @@ DEMBREAK_AVX2 void copy_columns(const double* p, std::size_t k0, std::size_t k1,
   _mm256_storeu_pd(o2 + l, c2);
 }
 
-/// The inverse for four consecutive rows: the columns i0, i1, i2 at l (x, y, z of rows 0–3) written
-/// as the 12 doubles from p (x0 y0 z0 x1 … z3). Nothing outside the 12 is written.
-DEMBREAK_AVX2 void store_rows(const double* i0, const double* i1, const double* i2, std::size_t l, double* p) {
-  const __m256d c0 = _mm256_loadu_pd(i0 + l), c1 = _mm256_loadu_pd(i1 + l), c2 = _mm256_loadu_pd(i2 + l);
-  const __m256d t0 = _mm256_unpacklo_pd(c0, c1), t1 = _mm256_unpackhi_pd(c0, c1);  // x0 y0 x2 y2, x1 y1 x3 y3
-  const __m256d t2 = _mm256_unpacklo_pd(c2, c2), t3 = _mm256_unpackhi_pd(c2, c2);  // z0 z0 z2 z2, z1 z1 z3 z3
-  const __m256d r0 = _mm256_permute2f128_pd(t0, t2, 0x20), r1 = _mm256_permute2f128_pd(t1, t3, 0x20);
-  const __m256d r2 = _mm256_permute2f128_pd(t0, t2, 0x31), r3 = _mm256_permute2f128_pd(t1, t3, 0x31);
-  // Rows in order, each 256-bit store's fourth lane overwritten by the next row; the last row's
-  // x, y as 128 bits and its z alone.
-  _mm256_storeu_pd(p, r0);
-  _mm256_storeu_pd(p + 3, r1);
-  _mm256_storeu_pd(p + 6, r2);
-  _mm_storeu_pd(p + 9, _mm256_castpd256_pd128(r3));
-  _mm_store_sd(p + 11, _mm256_extractf128_pd(r3, 1));
+/// The inverse: the columns c0, c1, c2 at l (x, y, z of four rows) written to the rows at p + k0 …
+/// p + k3, each as 128 bits (x, y) and 64 (z). Nothing else is written.
+DEMBREAK_AVX2 void store_rows(const double* c0, const double* c1, const double* c2, std::size_t l, double* p,
+                              std::size_t k0, std::size_t k1, std::size_t k2, std::size_t k3) {
+  const __m256d x = _mm256_loadu_pd(c0 + l), y = _mm256_loadu_pd(c1 + l), z = _mm256_loadu_pd(c2 + l);
+  const __m256d t0 = _mm256_unpacklo_pd(x, y), t1 = _mm256_unpackhi_pd(x, y);  // x0 y0 x2 y2, x1 y1 x3 y3
+  const __m128d zl = _mm256_castpd256_pd128(z), zh = _mm256_extractf128_pd(z, 1);  // z0 z1, z2 z3
+  _mm_storeu_pd(p + k0, _mm256_castpd256_pd128(t0));
+  _mm_store_sd(p + k0 + 2, zl);
+  _mm_storeu_pd(p + k1, _mm256_castpd256_pd128(t1));
+  _mm_storeh_pd(p + k1 + 2, zl);
+  _mm_storeu_pd(p + k2, _mm256_extractf128_pd(t0, 1));
+  _mm_store_sd(p + k2 + 2, zh);
+  _mm_storeu_pd(p + k3, _mm256_extractf128_pd(t1, 1));
+  _mm_storeh_pd(p + k3 + 2, zh);
 }
 
 }  // namespace dembreak::simd_rows

@@ -22,8 +22,14 @@ Two phases, each run by both codes on the same body, the same time step and the 
 Each code runs alternately at two step counts (default 200 and 1,200); the rate is the work
 difference over the CPU-time difference (user + system of the child, from wait4), so read-in,
 set-up and output cost cancel. Repeated (default 3 times); printed: each repeat's rates, the median
-rates and the ratio simulate / LAMMPS (the median of the per-repeat ratios: each pair of runs is
+rates, the ratio of each code's best rate (noise on a shared VM only slows a run, and its speed
+switches between spells for minutes, so the best of several repeats is a quiet spell's rate for
+both) and the ratio simulate / LAMMPS (the median of the per-repeat ratios: each pair of runs is
 adjacent in time, so a change in the machine's load hits both).
+
+Both codes run pinned to one CPU (--cpu; by default the fastest of a short probe, printed): on a
+VM the virtual CPUs can differ in speed by 2x for an hour (bench/cpu_probe.py), and an unpinned
+run would measure which one the scheduler picked for each code.
 
 The assembly is built with pack + bond from SIMULATE's directory when --assembly is not given.
 Run under `nice -n 10` on a shared machine; bench/README.md has the command and the figures.
@@ -41,6 +47,8 @@ import time
 PROG = "run.py"
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, os.path.dirname(HERE))
+import cpu_probe  # noqa: E402  (bench/cpu_probe.py)
 
 
 def fail(message):
@@ -242,8 +250,12 @@ def main(argv):
                    help="export_lammps.py --contact-gap for the bonded body [default: %(default)g]")
     p.add_argument("--neighbor-skin", type=float, default=0.25, help="skin / r_min, simulate's default")
     p.add_argument("--json", help="also write the results here")
+    p.add_argument("--cpu", type=int, default=None,
+                   help="run both codes pinned to this CPU [default: the fastest one by bench/cpu_probe.py; "
+                        "-1: not pinned]")
     p.add_argument("--version", action="version", version=f"{PROG} (dembreak) 0.1.0")
     args = p.parse_args(argv[1:])
+    args.cpu, speeds = cpu_probe.pin(args.cpu, fail)  # inherited by every child
     if not (0 < args.steps[0] < args.steps[1]):
         fail(f"--steps: need 0 < SHORT < LONG, got {args.steps}")
     if args.repeats < 1:
@@ -269,9 +281,12 @@ def main(argv):
     print(f"lammps:   {shutil.which(args.lmp)} ({lmp_version})")
     print(f"body:     {assembly}; steps {args.steps[0]} and {args.steps[1]}, {args.repeats} repeats, "
           f"load average {os.getloadavg()[0]:.2f} at start")
+    print(f"CPUs:     {cpu_probe.describe(speeds)} (a Python loop's CPU time, its speed relative to the "
+          f"fastest); {'both codes on cpu %d' % args.cpu if args.cpu >= 0 else 'not pinned'}")
 
     results = {"simulate": args.simulate, "simulate_version": version, "lammps": lmp_version,
-               "assembly": assembly, "steps": args.steps, "phases": {}}
+               "assembly": assembly, "steps": args.steps, "cpu": args.cpu,
+               "cpu_loop_seconds": {str(c): t for c, t in speeds.items()}, "phases": {}}
     for phase in phases:
         if phase in ("bonded", "bonded-touching"):
             gap = args.contact_gap if phase == "bonded" else 0.0
@@ -317,11 +332,16 @@ def main(argv):
                   f"{row['simulate']['long']['cpu']:.2f}{extra})", flush=True)
         med = {c: statistics.median(r[c]["rate"] for r in reps) for c in ("lammps", "simulate")}
         ratio = statistics.median(r["ratio"] for r in reps)
+        best = {c: max(r[c]["rate"] for r in reps) for c in ("lammps", "simulate")}
         print(f"  {phase}: LAMMPS {med['lammps']:.3g} {unit}/CPU-s, simulate {med['simulate']:.3g} {unit}/CPU-s, "
-              f"ratio simulate/LAMMPS {ratio:.2f} (per repeat {', '.join('%.2f' % r['ratio'] for r in reps)})")
+              f"ratio simulate/LAMMPS {ratio:.2f} (per repeat {', '.join('%.2f' % r['ratio'] for r in reps)}); "
+              f"best of each: LAMMPS {best['lammps']:.3g}, simulate {best['simulate']:.3g}, "
+              f"ratio {best['simulate'] / best['lammps']:.2f}")
         results["phases"][phase] = {"unit": unit, "particles": case.particles, "bonds": case.bonds, "dt": case.dt,
                                     "repeats": reps, "lammps_rate": med["lammps"],
-                                    "simulate_rate": med["simulate"], "ratio": ratio}
+                                    "simulate_rate": med["simulate"], "ratio": ratio,
+                                    "lammps_best_rate": best["lammps"], "simulate_best_rate": best["simulate"],
+                                    "best_ratio": best["simulate"] / best["lammps"]}
     print(f"\nload average {os.getloadavg()[0]:.2f} at the end")
     if args.json:
         with open(args.json, "w", encoding="utf-8") as f:

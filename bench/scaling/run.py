@@ -16,7 +16,8 @@ nothing, which would make them look cheap. Cost per bond-step = (CPU_long − CP
 user + system of the child (wait4), so reading, set-up and writing cancel; the median over the
 repeats. Peak RSS: GNU time's %M of the long run (the whole process: the binary, its libraries and
 HDF5 included, ≈ 18 MiB for the smallest body); also printed per added bond between sizes.
-Printed as a table; --tsv writes it for plot.sh.
+Printed as a table; --tsv writes it for plot.sh. The timed runs are pinned to one CPU (--cpu; on a
+VM the vCPUs can differ in speed by 2x, bench/cpu_probe.py).
 """
 import argparse
 import json
@@ -28,6 +29,8 @@ import sys
 import time
 
 PROG = "run.py"
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+import cpu_probe  # noqa: E402  (bench/cpu_probe.py)
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 R0, B0 = 0.04, 56979  # paper-80mm: assembly radius and its bond count (bench/README.md)
@@ -136,6 +139,9 @@ def main(argv):
     p.add_argument("--repeats", type=int, default=3, help="repeats below 2e5 bonds (one above) [default: 3]")
     p.add_argument("--prepare-only", action="store_true", help="build the assemblies and stop")
     p.add_argument("--tsv", help="write the table here (for plot.sh)")
+    p.add_argument("--cpu", type=int, default=None,
+                   help="run the timed simulate runs pinned to this CPU [default: the fastest one by "
+                        "bench/cpu_probe.py; -1: not pinned]")
     p.add_argument("--version", action="version", version=f"{PROG} (dembreak) 0.1.0")
     args = p.parse_args(argv[1:])
     try:
@@ -157,6 +163,8 @@ def main(argv):
     if args.prepare_only:
         return 0
     version = subprocess.run([simulate, "--version"], capture_output=True, text=True).stdout.strip()
+    args.cpu, speeds = cpu_probe.pin(args.cpu, fail)  # inherited by every child
+    print(f"CPUs: {cpu_probe.describe(speeds)}; {'timed runs on cpu %d' % args.cpu if args.cpu >= 0 else 'not pinned'}")
     print(f"simulate: {simulate} ({version}); steps {args.steps[0]} and {args.steps[1]}; "
           f"load average {os.getloadavg()[0]:.2f} at start")
     print(f"{'bonds':>9} {'spheres':>8} {'R (m)':>7} {'ns/bond-step':>12} {'spread':>7} {'peak RSS MiB':>12} "

@@ -11,7 +11,9 @@ configurations of a repeat run in turn, so a change in the machine's load spread
 
 Printed per condition: the stepping wall time of each configuration, the speed-up 1 → 2 threads per
 policy, and each configuration against the fastest of its condition (the target: a default within
-10 % of the best, idle and busy). The load average (uptime) is printed at the start and the end.
+10 % of the best, idle and busy). The load average (uptime) and each CPU's speed (bench/cpu_probe.py:
+on a VM the virtual CPUs can differ by 2x, which bounds what two threads can give) are printed at
+the start and the end.
 """
 import argparse
 import os
@@ -23,6 +25,8 @@ import time
 PROG = "run.py"
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, os.path.dirname(HERE))
+import cpu_probe  # noqa: E402  (bench/cpu_probe.py)
 POLICIES = ("unset", "passive", "active")
 
 
@@ -42,6 +46,15 @@ def wall_of(command, env, log_path):
             fail(f"{' '.join(command)} failed:\n{''.join(f.readlines()[-10:])}")
     return wall, usage.ru_utime + usage.ru_stime
 
+
+
+def print_cpu_speeds(when):
+    """Each CPU's speed now, and the most a split over all of them can give against the fastest."""
+    speeds = cpu_probe.cpu_speeds()
+    fastest = min(speeds.values())
+    bound = sum(fastest / t for t in speeds.values())
+    print(f"CPUs {when}: {cpu_probe.describe(speeds)}; the most {len(speeds)} threads can give against one "
+          f"thread on the fastest: {bound:.2f}x")
 
 def main(argv):
     p = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n\n")[0].split(": ", 1)[1],
@@ -81,6 +94,7 @@ def main(argv):
     print(f"simulate: {simulate} ({version}); {cores} cores; steps {args.steps[0]} and {args.steps[1]}, "
           f"{args.repeats} repeats; niceness {os.nice(0)}")
     print(f"uptime at start: {subprocess.run(['uptime'], capture_output=True, text=True).stdout.strip()}")
+    print_cpu_speeds("at start")
     configs = [(pol, t) for pol in policies for t in (1, 2)]
     results = {}
     for cond in conditions:
@@ -125,6 +139,7 @@ def main(argv):
             print(f"  speed-up 1 -> 2 threads, {pol}: {med[(pol, 1)] / med[(pol, 2)]:.2f}")
         results[cond] = med
     print(f"\nuptime at the end: {subprocess.run(['uptime'], capture_output=True, text=True).stdout.strip()}")
+    print_cpu_speeds("at the end")
     return 0
 
 

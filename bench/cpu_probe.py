@@ -2,7 +2,7 @@
 
 On a VM the virtual CPUs need not be equal: on the 2-vCPU machine of bench/README.md (session 9)
 one of them ran every program, simulate, LAMMPS and a Python loop alike, at half the speed of the
-other, for at least an hour, and the scheduler put a process on either. A benchmark that does not
+other, for at least half an hour at a time, and the scheduler put a process on either. A benchmark that does not
 say which CPU it ran on then measures the scheduler's choice. bench/peers pins both codes to one
 CPU; bench/threads, which needs both, prints each CPU's speed so that a speed-up can be read
 against what the machine can give (two CPUs of relative speeds 1 and s give at most 1 + s).

@@ -28,7 +28,7 @@ both) and the ratio simulate / LAMMPS (the median of the per-repeat ratios: each
 adjacent in time, so a change in the machine's load hits both).
 
 Both codes run pinned to one CPU (--cpu; by default the fastest of a short probe, printed): on a
-VM the virtual CPUs can differ in speed by 2x for an hour (bench/cpu_probe.py), and an unpinned
+VM the virtual CPUs can differ in speed by 2x for half an hour at a time (bench/cpu_probe.py), and an unpinned
 run would measure which one the scheduler picked for each code.
 
 The assembly is built with pack + bond from SIMULATE's directory when --assembly is not given.

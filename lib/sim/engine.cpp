@@ -495,12 +495,12 @@ template <bool Friction, bool Rolling>
 void Engine::contact_kernel(double increment_dt) {
   const std::size_t c = ci_.size();
   ContactInput in;
-  in.x = x_.data()->data();
-  in.v = v_.data()->data();
-  in.w = w_.data()->data();
+  in.x = components(x_);
+  in.v = components(v_);
+  in.w = components(w_);
   // Predicted v(t+Δt), ω(t+Δt) for damping (v_pred_, w_pred_); v_, w_ hold the half-step values.
-  in.v_pred = v_pred_.data()->data();
-  in.w_pred = w_pred_.data()->data();
+  in.v_pred = components(v_pred_);
+  in.w_pred = components(w_pred_);
   in.radius = r_.data();
   in.mass = m_.data();
   in.inertia = inertia_.data();
@@ -510,14 +510,14 @@ void Engine::contact_kernel(double increment_dt) {
   in.dt = dt_;
   in.increment_dt = increment_dt;
   ContactState s;
-  s.xi = xi_.data()->data();
+  s.xi = components(xi_);
   s.st_prev = st_prev_.data();
   s.power_prev = power_prev_.data();
   s.energy = energy_c_.data();
   s.dissipated = diss_c_.data();
-  s.force = cf_.data()->data();
-  s.torque_i = cti_.data()->data();
-  s.torque_j = ctj_.data()->data();
+  s.force = components(cf_);
+  s.torque_i = components(cti_);
+  s.torque_j = components(ctj_);
   s.roll_i = crolli_.data();  // its work is booked per particle in gather_kick
   s.roll_j = crollj_.data();
   // One contiguous range of pairs per thread; each pair's results are its own, so any split gives

@@ -164,7 +164,7 @@ namespace {
 constexpr std::size_t kBlock = 128;
 
 // Software prefetch, for bodies whose bond state (≈ 380 B per bond) and particle data outgrow the
-// caches: from 20,000 bonds on (bench/README.md, "Large bodies": 13–19 % off the step from 1e5
+// caches: from 20,000 bonds on (bench/README.md, session 9: 13–19 % off the step from 1e5
 // bonds, 2–4 % dearer below 1e4). Two kinds of stream stall the kernel there. The ~32 columns of
 // the bond state, read in step with the bonds, which the hardware prefetchers do not run far enough
 // ahead on; and the β particles, which the Morton order puts up to n/2 entries away from α (10 % of

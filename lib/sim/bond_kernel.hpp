@@ -28,7 +28,7 @@ namespace dembreak {
 inline constexpr double kLaneSpinLimit = 1e-2;
 
 /// From this many bonds on, advance_bonds prefetches the bond state and the β particles in software
-/// (bond_kernel.cpp, ColumnPrefetch): where ≈ 380 B of state per bond outgrow the caches.
+/// (bond_kernel.cpp, Prefetch): where ≈ 380 B of state per bond outgrow the caches.
 inline constexpr std::size_t kPrefetchFromBonds = 20000;
 
 /// The bond state of a run, structure of arrays, in bond order.

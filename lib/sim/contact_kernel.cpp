@@ -116,6 +116,14 @@ __attribute__((always_inline)) inline double rolling_coefficient(double mu_r, do
   return (w == 0) | (normal_total <= 0) ? 0.0 : magnitude / w;
 }
 
+/// t += hm::rolling_torque_of(c, ω) on components, its branch (c = 0: no torque) a select.
+__attribute__((always_inline)) inline void add_rolling_torque(double c, double o0, double o1, double o2, double& t0,
+                                                              double& t1, double& t2) {
+  t0 += c == 0 ? 0.0 : -c * o0;
+  t1 += c == 0 ? 0.0 : -c * o1;
+  t2 += c == 0 ? 0.0 : -c * o2;
+}
+
 /// One block's touching pairs, a column per component: what the lanes read (gathered) and write
 /// (stored back to the per-pair arrays after the lanes). Column l holds pair k[l].
 struct Scratch {
@@ -339,13 +347,10 @@ __attribute__((always_inline)) inline void contact_lanes(const ContactInput& in,
       const double normal_damping = -(damping_factor * std::sqrt(2 * E_star * root * m_star)) * vn;
       const double unclipped = elastic + normal_damping;
       const double total = unclipped < floor ? floor : unclipped;
-      const struct {
-        double elastic, total;
-      } N{elastic, total};
-      double f0 = N.total * n0, f1 = N.total * n1, f2 = N.total * n2;
+      double f0 = total * n0, f1 = total * n1, f2 = total * n2;
       double loss = 0;
-      double power = -(N.total - N.elastic) * vn;
-      double held = 0.4 * N.elastic * overlap;
+      double power = -(total - elastic) * vn;
+      double held = 0.4 * elastic * overlap;
       const double li = ri - 0.5 * overlap, lj = rj - 0.5 * overlap;
       double ti0 = 0, ti1 = 0, ti2 = 0, tj0 = 0, tj1 = 0, tj2 = 0;
       const double old_st = g.st_prev[l];
@@ -377,7 +382,7 @@ __attribute__((always_inline)) inline void contact_lanes(const ContactInput& in,
         const double cd = -(damping_factor * std::sqrt(st * m_star));
         const double dm0 = cd * vs0, dm1 = cd * vs1, dm2 = cd * vs2;
         double ft0 = -st * c0 + dm0, ft1 = -st * c1 + dm1, ft2 = -st * c2 + dm2;
-        const double limit = mu_s * (N.total < 0.0 ? 0.0 : N.total);  // std::max(N.total, 0.0)
+        const double limit = mu_s * (total < 0.0 ? 0.0 : total);  // std::max(total, 0.0)
         const double magnitude = std::sqrt(dot3(ft0, ft1, ft2, ft0, ft1, ft2));
         const bool sliding = magnitude > limit;
         const double cut = magnitude > 0 ? limit / magnitude : 0.0;
@@ -413,14 +418,10 @@ __attribute__((always_inline)) inline void contact_lanes(const ContactInput& in,
         // hm::rolling_coefficient and hm::rolling_torque_of, for each body.
         const double a0 = g.pwi[0][l], a1 = g.pwi[1][l], a2 = g.pwi[2][l];
         const double b0 = g.pwj[0][l], b1 = g.pwj[1][l], b2 = g.pwj[2][l];
-        ci = rolling_coefficient(mu_r, N.total, li, a0, a1, a2, g.ii[l], dt);
-        cj = rolling_coefficient(mu_r, N.total, lj, b0, b1, b2, g.ij[l], dt);
-        ti0 += ci == 0 ? 0.0 : -ci * a0;
-        ti1 += ci == 0 ? 0.0 : -ci * a1;
-        ti2 += ci == 0 ? 0.0 : -ci * a2;
-        tj0 += cj == 0 ? 0.0 : -cj * b0;
-        tj1 += cj == 0 ? 0.0 : -cj * b1;
-        tj2 += cj == 0 ? 0.0 : -cj * b2;
+        ci = rolling_coefficient(mu_r, total, li, a0, a1, a2, g.ii[l], dt);
+        cj = rolling_coefficient(mu_r, total, lj, b0, b1, b2, g.ij[l], dt);
+        add_rolling_torque(ci, a0, a1, a2, ti0, ti1, ti2);
+        add_rolling_torque(cj, b0, b1, b2, tj0, tj1, tj2);
       }
       // The touching pair's results, to the columns (stored to the pairs' rows after the loop).
       g.diss[l] = loss + 0.5 * (g.power_prev[l] + power) * inc;

@@ -44,7 +44,6 @@ struct Case {
   std::vector<std::uint32_t> i, j;
   Results history;  // the state before the step
   hm::Pair pair;
-  std::size_t apart = 0, no_history = 0, resting = 0;
 
   Case(std::size_t n, std::uint64_t seed, bool clip) : history(n) {
     const Scene scene = test::paper_scene();
@@ -67,7 +66,6 @@ struct Case {
       random3(w_pred, 3e3);
       if (s % 9 == 4) {  // a sphere that does not spin: rolling friction's ω = 0 branch
         for (int c = 0; c < 3; ++c) w_pred[3 * s + c] = 0.0;
-        ++resting;
       }
       x.insert(x.end(), {0.0, 0.0, 0.0});
     }
@@ -88,14 +86,12 @@ struct Case {
       const double gap = (radius[a] + radius[b]) * (1.0 - rng.uniform(-0.003, 0.01));
       for (int c = 0; c < 3; ++c) x[3 * b + c] = x[3 * a + c] + gap * d[c] / len;
       placed[b] = true;
-      if (gap >= radius[a] + radius[b]) ++apart;
       i.push_back(k % 2 ? b : a);  // either order of i, j
       j.push_back(k % 2 ? a : b);
       // A history: ξ_t of up to 2 µm (large ones slide), S_t and the damping power of a last step.
       for (int c = 0; c < 3; ++c) history.xi[3 * k + c] = rng.uniform(-2e-6, 2e-6);
       if (k % 13 == 6) {  // a pair without a tangential spring yet: |ξ_t| = 0 after the carry
         for (int c = 0; c < 3; ++c) history.xi[3 * k + c] = 0.0;
-        ++no_history;
       }
       history.st_prev[k] = rng.uniform(0, 2e7);
       history.power_prev[k] = rng.uniform(-1, 1);
@@ -130,9 +126,6 @@ struct Case {
 template <bool Friction, bool Rolling>
 void expect_lanes_equal_the_scalar_law(std::size_t n, bool clip) {
   const Case c(n, 20261222 + n, clip);
-  ASSERT_GT(c.apart, n / 10);
-  ASSERT_GT(c.no_history, n / 20);
-  ASSERT_GT(c.resting, 0u);
   const double dt = 6.06e-8;  // paper-80mm's step
   const ContactInput in = c.input(dt);
   Results lanes = c.history, scalar = c.history;
@@ -162,21 +155,32 @@ void expect_lanes_equal_the_scalar_law(std::size_t n, bool clip) {
     check(lanes.roll_j, scalar.roll_j, "roll_j");
   }
   EXPECT_EQ(differ, 0u);
-  // The branches were taken: Coulomb sliding (touching pairs whose tangential force, the force
-  // less its part along n̂, is at the limit μ_s F_n), and an attracting damped normal force
-  // (negative, or with the clip zero with the friction it limits).
-  std::size_t pulling = 0;
+  // The branches were taken, judged from the results: apart pairs; Coulomb sliding (touching
+  // pairs whose tangential force, the force less its part along n̂, is at the limit μ_s F_n); an
+  // attracting damped normal force (negative, or with the clip zero with the friction it limits);
+  // with rolling friction, a pressed pair with a zero coefficient (a sphere that does not spin).
+  // (The zero tangential springs, k % 13 == 6, leave no mark of their own in the results; the
+  // comparison above covers them.)
+  std::size_t apart = 0, pulling = 0, still = 0;
   for (std::size_t k = 0; k < n; ++k) {
     double d[3], dd = 0, fn = 0, ft2 = 0;
     for (int e = 0; e < 3; ++e) d[e] = c.x[3 * c.j[k] + e] - c.x[3 * c.i[k] + e], dd += d[e] * d[e];
     const double dist = std::sqrt(dd);
-    if (c.radius[c.i[k]] + c.radius[c.j[k]] - dist <= 0) continue;
+    if (c.radius[c.i[k]] + c.radius[c.j[k]] - dist <= 0) {
+      ++apart;
+      continue;
+    }
     for (int e = 0; e < 3; ++e) fn += scalar.force[3 * k + e] * d[e] / dist;
     for (int e = 0; e < 3; ++e) ft2 += std::pow(scalar.force[3 * k + e] - fn * d[e] / dist, 2);
     const double limit = c.pair.static_friction * fn;
     if (Friction && fn > 0 && std::abs(std::sqrt(ft2) - limit) <= 1e-9 * limit) ++sliding;
     if (clip ? scalar.force[3 * k] == 0 && scalar.force[3 * k + 1] == 0 && scalar.force[3 * k + 2] == 0 : fn < 0)
       ++pulling;
+    if (Rolling && fn > 0 && (scalar.roll_i[k] == 0 || scalar.roll_j[k] == 0)) ++still;
+  }
+  EXPECT_GT(apart, n / 10) << "the cases should include pairs that do not touch";
+  if (Rolling) {
+    EXPECT_GT(still, 0u) << "the cases should include a pressed pair with a sphere that does not spin";
   }
   if (Friction) {
     EXPECT_GT(sliding, n / 20) << "the cases should include Coulomb sliding";

@@ -13,7 +13,8 @@ Printed per condition: the stepping wall time of each configuration, the speed-u
 policy, and each configuration against the fastest of its condition (the target: a default within
 10 % of the best, idle and busy). The load average (uptime) and each CPU's speed (bench/cpu_probe.py:
 on a VM the virtual CPUs can differ by 2x, which bounds what two threads can give) are printed at
-the start and the end.
+the start and the end, and so is the core-to-core round trip of a cache line (bench/sim/core_latency.cpp,
+if built): every sphere two threads touch in a step pays it.
 """
 import argparse
 import os
@@ -56,6 +57,15 @@ def print_cpu_speeds(when):
     print(f"CPUs {when}: {cpu_probe.describe(speeds)}; the most {len(speeds)} threads can give against one "
           f"thread on the fastest: {bound:.2f}x")
 
+def print_core_latency(probe, when):
+    """The core-to-core round trip of a cache line (bench/sim/core_latency.cpp), if it is built."""
+    if not probe or not os.access(probe, os.X_OK):
+        print(f"core-to-core latency {when}: not measured (build the bench_sim_core_latency target, or pass --latency-probe)")
+        return
+    out = subprocess.run([probe], capture_output=True, text=True)
+    print(f"core-to-core latency {when}: {(out.stdout or out.stderr).strip()}")
+
+
 def main(argv):
     p = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n\n")[0].split(": ", 1)[1],
                                 epilog=__doc__.split("\n\n", 1)[1], formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -68,6 +78,8 @@ def main(argv):
     p.add_argument("--conditions", default="idle,busy", help="comma list of idle, busy [default: %(default)s]")
     p.add_argument("--policies", default=",".join(POLICIES),
                    help="comma list of unset, passive, active, spin<N> [default: %(default)s]")
+    p.add_argument("--latency-probe", default=None,
+                   help="the core_latency binary [default: bench/bench_sim_core_latency in simulate's build tree]")
     p.add_argument("--version", action="version", version=f"{PROG} (dembreak) 0.1.0")
     args = p.parse_args(argv[1:])
     conditions = args.conditions.split(",")
@@ -95,6 +107,8 @@ def main(argv):
           f"{args.repeats} repeats; niceness {os.nice(0)}")
     print(f"uptime at start: {subprocess.run(['uptime'], capture_output=True, text=True).stdout.strip()}")
     print_cpu_speeds("at start")
+    probe = args.latency_probe or os.path.join(os.path.dirname(os.path.dirname(simulate)), "bench", "bench_sim_core_latency")
+    print_core_latency(probe, "at start")
     configs = [(pol, t) for pol in policies for t in (1, 2)]
     results = {}
     for cond in conditions:
@@ -140,6 +154,7 @@ def main(argv):
         results[cond] = med
     print(f"\nuptime at the end: {subprocess.run(['uptime'], capture_output=True, text=True).stdout.strip()}")
     print_cpu_speeds("at the end")
+    print_core_latency(probe, "at the end")
     return 0
 
 

@@ -139,7 +139,7 @@ Engine::Engine(const EngineConfig& config, const TimeStepBounds& bounds, Particl
   }
   steps_planned_ = static_cast<std::int64_t>(std::ceil(run_.end_time / dt_ - 1e-9));
   skin_ = run_.neighbor_skin * r_min_;
-  update_neighbor_lists(true, 0.0);
+  rebuild_lists(true, terms_.walls, 0.0);
   force_time_ = 0;
   predict_velocities();
   compute_forces(0.0, false);  // F(0): no increments, only what the initial state holds
@@ -156,6 +156,8 @@ double Engine::wall_force(std::size_t k) const {
   const std::size_t n = x_.size();
   return deterministic_sum<double>(n, run_.threads, [&](std::size_t i) { return wall_normal_force_[k * n + i]; });
 }
+
+std::size_t Engine::sphere_begin(std::size_t k, std::size_t shares) const { return x_.size() * k / shares; }
 
 SnapshotView Engine::snapshot_view() const {
   return SnapshotView{time_, step_, x_, v_, w_, r_, bond_pairs_, intact_, mode_, stress_ratio()};
@@ -213,23 +215,46 @@ void Engine::reslot(const std::vector<std::uint32_t>& order) {
   layout_bonds();
 }
 
-void Engine::kick_drift() {
-  // Over the components (3n doubles each), so that the loop runs in SIMD lanes; the predicted
-  // velocities are the half-step ones kicked once more by the same F(t).
+void Engine::kick_drift(double t, bool& rebuild_pairs_now, bool& rebuild_walls_now, double& drifted) {
+  // The predicted velocities are the half-step ones kicked once more by the same F(t).
   const double dt = dt_;
   double *__restrict x = x_.data()->data(), *__restrict v = v_.data()->data(), *__restrict w = w_.data()->data();
   double *__restrict vp = v_pred_.data()->data(), *__restrict wp = w_pred_.data()->data();
-  const double *__restrict f = f_.data()->data(), *__restrict t = t_.data()->data();
+  const double *__restrict f = f_.data()->data(), *__restrict tq = t_.data()->data();
   const double *__restrict kv = kick_v_.data(), *__restrict kw = kick_w_.data();
-  const auto n3 = static_cast<std::ptrdiff_t>(3 * x_.size());
-#pragma omp parallel for simd schedule(static) num_threads(run_.threads) if (n3 >= 3 * run_.parallel_min)
-  for (std::ptrdiff_t j = 0; j < n3; ++j) {
-    v[j] += kv[j] * f[j];
-    w[j] += kw[j] * t[j];
-    x[j] += dt * v[j];
-    vp[j] = v[j] + kv[j] * f[j];
-    wp[j] = w[j] + kw[j] * t[j];
+  const std::size_t n = x_.size();
+  // The displacement check: pair distances are translation invariant, so each sphere's
+  // displacement is measured against the body's mean displacement, and the list is not rebuilt
+  // just because the body flies. A wall's list is rebuilt when a sphere has come more than half
+  // the skin closer to it.
+  double max_dev2 = 0, max_approach = 0;
+  mean_chunks_.resize(reduction_chunks(n));
+#pragma omp parallel num_threads(run_.threads) reduction(max : max_dev2, max_approach) if (static_cast<std::ptrdiff_t>(n) >= run_.parallel_min)
+  {
+    const auto shares = static_cast<std::size_t>(omp_get_num_threads()), me = static_cast<std::size_t>(omp_get_thread_num());
+    const std::size_t first = sphere_begin(me, shares), last = sphere_begin(me + 1, shares);
+    // Each thread its spheres (sphere_begin), whose 3 components each run in SIMD lanes.
+    const auto lo = static_cast<std::ptrdiff_t>(3 * first), hi = static_cast<std::ptrdiff_t>(3 * last);
+#pragma omp simd
+    for (std::ptrdiff_t j = lo; j < hi; ++j) {
+      v[j] += kv[j] * f[j];
+      w[j] += kw[j] * tq[j];
+      x[j] += dt * v[j];
+      vp[j] = v[j] + kv[j] * f[j];
+      wp[j] = w[j] + kw[j] * tq[j];
+    }
+#pragma omp barrier
+#pragma omp master
+    drifted = omp_get_wtime();
+    const Vec3 mean = team_deterministic_sum<Vec3>(n, [&](std::size_t i) -> Vec3 { return x_[i]; }, mean_chunks_.data(), Vec3::Zero()) /
+                      static_cast<double>(n);
+    const Vec3 drift = mean - mean_ref_;
+    for (std::size_t i = first; i < last; ++i) max_dev2 = std::max(max_dev2, (x_[i] - x_ref_[i] - drift).squaredNorm());
+    for (std::size_t wl = 0; wl < walls_.size(); ++wl)
+      for (std::size_t i = first; i < last; ++i) max_approach = std::max(max_approach, wall_ref_[wl * n + i] - wall_distance(wl, i, t));
   }
+  rebuild_pairs_now = max_dev2 > 0.25 * skin_ * skin_;
+  rebuild_walls_now = max_approach > 0.5 * skin_;
 }
 
 void Engine::predict_velocities() {
@@ -243,39 +268,16 @@ void Engine::predict_velocities() {
   }
 }
 
-void Engine::update_neighbor_lists(bool force, double t) {
-  const std::size_t n = x_.size();
-  bool rebuild_pairs_now = force, rebuild_walls_now = force && terms_.walls;
-  if (!force) {
-    // Pair distances are translation invariant: measure each sphere's displacement against the
-    // body's mean displacement, so that the list is not rebuilt just because the body flies.
-    const Vec3 mean = deterministic_sum<Vec3>(n, run_.threads, [&](std::size_t i) -> Vec3 { return x_[i]; }, Vec3::Zero()) /
-                      static_cast<double>(n);
-    const Vec3 drift = mean - mean_ref_;
-    double max_dev2 = 0;
-    const auto nn = static_cast<std::ptrdiff_t>(n);
-#pragma omp parallel for schedule(static) num_threads(run_.threads) reduction(max : max_dev2) if (nn >= run_.parallel_min)
-    for (std::ptrdiff_t i = 0; i < nn; ++i) max_dev2 = std::max(max_dev2, (x_[i] - x_ref_[i] - drift).squaredNorm());
-    rebuild_pairs_now = max_dev2 > 0.25 * skin_ * skin_;
-    // A wall's list: rebuilt when a sphere has come more than half the skin closer to it.
-    for (std::size_t wl = 0; wl < walls_.size() && !rebuild_walls_now; ++wl) {
-      double max_approach = 0;
-#pragma omp parallel for schedule(static) num_threads(run_.threads) reduction(max : max_approach) if (nn >= run_.parallel_min)
-      for (std::ptrdiff_t i = 0; i < nn; ++i) {
-        const auto p = static_cast<std::size_t>(i);
-        max_approach = std::max(max_approach, wall_ref_[wl * n + p] - wall_distance(wl, p, t));
-      }
-      rebuild_walls_now = max_approach > 0.5 * skin_;
-    }
-  }
-  if (rebuild_pairs_now) {
+void Engine::rebuild_lists(bool pairs, bool walls, double t) {
+  if (pairs) {
+    const std::size_t n = x_.size();
     rebuild_pairs();
     x_ref_ = x_;
     mean_ref_ = deterministic_sum<Vec3>(n, run_.threads, [&](std::size_t i) -> Vec3 { return x_[i]; }, Vec3::Zero()) /
                 static_cast<double>(n);
     ++rebuilds_;
   }
-  if (rebuild_walls_now) rebuild_wall_lists(t);
+  if (walls) rebuild_wall_lists(t);
 }
 
 void Engine::rebuild_pairs() {
@@ -492,7 +494,7 @@ void Engine::process_breaks() {
 }
 
 template <bool Friction, bool Rolling>
-void Engine::contact_kernel(double increment_dt) {
+void Engine::contact_kernel(double increment_dt, std::size_t me, std::size_t shares) {
   const std::size_t c = ci_.size();
   ContactInput in;
   in.x = components(x_);
@@ -520,13 +522,12 @@ void Engine::contact_kernel(double increment_dt) {
   s.torque_j = components(ctj_);
   s.roll_i = crolli_.data();  // its work is booked per particle in gather_kick
   s.roll_j = crollj_.data();
-  // One contiguous range of pairs per thread; each pair's results are its own, so any split gives
-  // the same bits.
-  const int threads = static_cast<std::ptrdiff_t>(c) >= run_.parallel_min ? run_.threads : 1;
-#pragma omp parallel num_threads(threads)
-  {
-    const auto n = static_cast<std::size_t>(omp_get_num_threads()), me = static_cast<std::size_t>(omp_get_thread_num());
-    advance_contacts<Friction, Rolling>(in, s, c * me / n, c * (me + 1) / n);
+  // One contiguous range of pairs per thread (a short list on the first thread alone); each pair's
+  // results are its own, so any split gives the same bits.
+  if (static_cast<std::ptrdiff_t>(c) < run_.parallel_min) {
+    if (me == 0) advance_contacts<Friction, Rolling>(in, s, 0, c);
+  } else {
+    advance_contacts<Friction, Rolling>(in, s, c * me / shares, c * (me + 1) / shares);
   }
 }
 
@@ -596,19 +597,14 @@ void Engine::wall_contact(std::size_t w, std::size_t i, double increment_dt, Vec
   }
 }
 
-void Engine::gather_kick(bool kick, double increment_dt) {
+bool Engine::gather_kick(bool kick, double increment_dt, std::size_t me, std::size_t threads) {
   const double h = 0.5 * dt_;
-  const auto n = static_cast<std::ptrdiff_t>(x_.size());
   const bool pf = terms_.pw_friction, pr = terms_.pw_rolling, pp_rolling = terms_.pp_rolling, gravity = terms_.gravity;
   const std::size_t walls = walls_.size(), np = x_.size();
-  bool bad = false;
-  // Each thread takes one contiguous range of spheres for two loops: the per-sphere sums, then
-  // the kick and the finiteness check over the same spheres' 3 components each, which run in
-  // SIMD lanes. The second loop reads only what the thread's first loop wrote: no barrier.
-#pragma omp parallel num_threads(run_.threads) reduction(|| : bad) if (n >= run_.parallel_min)
-  {
-  const auto threads = static_cast<std::size_t>(omp_get_num_threads()), me = static_cast<std::size_t>(omp_get_thread_num());
-  const auto first = static_cast<std::ptrdiff_t>(np * me / threads), last = static_cast<std::ptrdiff_t>(np * (me + 1) / threads);
+  // The thread's one contiguous range of spheres for two loops: the per-sphere sums, then the kick
+  // and the finiteness check over the same spheres' 3 components each, which run in SIMD lanes.
+  // The second loop reads only what the first wrote: no barrier.
+  const auto first = static_cast<std::ptrdiff_t>(sphere_begin(me, threads)), last = static_cast<std::ptrdiff_t>(sphere_begin(me + 1, threads));
   for (std::ptrdiff_t i = first; i < last; ++i) {
     // The bonds first (their sum in bond order, made by the bond kernel), cleared for the next step.
     Vec3 f = bond_force_[i], t = bond_torque_[i];
@@ -666,27 +662,23 @@ void Engine::gather_kick(bool kick, double increment_dt) {
   // 0·s is NaN exactly when s is ±inf or NaN, and s = ((f + t) + (x + v)) + ω is when one of
   // them is (or, harmlessly, when finite ones sum past 1.8e308; sums that vectorise, where
   // allFinite branches per component).
-  {
-    const std::ptrdiff_t lo = 3 * first, hi = 3 * last;
-    double *__restrict v = v_.data()->data(), *__restrict w = w_.data()->data();
-    const double *__restrict x = x_.data()->data(), *__restrict f = f_.data()->data(), *__restrict t = t_.data()->data();
-    const double *__restrict kv = kick_v_.data(), *__restrict kw = kick_w_.data();
-    double zero = 0;
-    if (kick) {
+  const std::ptrdiff_t lo = 3 * first, hi = 3 * last;
+  double *__restrict v = v_.data()->data(), *__restrict w = w_.data()->data();
+  const double *__restrict x = x_.data()->data(), *__restrict f = f_.data()->data(), *__restrict t = t_.data()->data();
+  const double *__restrict kv = kick_v_.data(), *__restrict kw = kick_w_.data();
+  double zero = 0;
+  if (kick) {
 #pragma omp simd reduction(+ : zero)
-      for (std::ptrdiff_t j = lo; j < hi; ++j) {
-        v[j] += kv[j] * f[j];
-        w[j] += kw[j] * t[j];
-        zero += 0.0 * (((f[j] + t[j]) + (x[j] + v[j])) + w[j]);
-      }
-    } else {
-#pragma omp simd reduction(+ : zero)
-      for (std::ptrdiff_t j = lo; j < hi; ++j) zero += 0.0 * (((f[j] + t[j]) + (x[j] + v[j])) + w[j]);
+    for (std::ptrdiff_t j = lo; j < hi; ++j) {
+      v[j] += kv[j] * f[j];
+      w[j] += kw[j] * t[j];
+      zero += 0.0 * (((f[j] + t[j]) + (x[j] + v[j])) + w[j]);
     }
-    bad = bad || !(zero == 0.0);
+  } else {
+#pragma omp simd reduction(+ : zero)
+    for (std::ptrdiff_t j = lo; j < hi; ++j) zero += 0.0 * (((f[j] + t[j]) + (x[j] + v[j])) + w[j]);
   }
-  }
-  nonfinite_ = bad;
+  return !(zero == 0.0);
 }
 
 void Engine::compute_forces(double increment_dt, bool kick) {
@@ -705,13 +697,23 @@ void Engine::compute_forces(double increment_dt, bool kick) {
     if (run_.compact_bonds && dead_in_live_ > 0 && 16 * dead_in_live_ >= live_bonds_) compact_bonds();
     lap(times_.breaks);
   }
+  // The contacts and the gather in one parallel region: a barrier between them (a sphere's sums
+  // read the results of contacts that other threads computed) instead of a second fork and join.
   const bool f = terms_.pp_friction, r = terms_.pp_rolling;
-  if (f && r) contact_kernel<true, true>(increment_dt);
-  else if (f) contact_kernel<true, false>(increment_dt);
-  else if (r) contact_kernel<false, true>(increment_dt);
-  else contact_kernel<false, false>(increment_dt);
-  lap(times_.contacts);
-  gather_kick(kick, increment_dt);
+  bool bad = false;
+#pragma omp parallel num_threads(run_.threads) reduction(|| : bad) if (static_cast<std::ptrdiff_t>(x_.size()) >= run_.parallel_min)
+  {
+    const auto shares = static_cast<std::size_t>(omp_get_num_threads()), me = static_cast<std::size_t>(omp_get_thread_num());
+    if (f && r) contact_kernel<true, true>(increment_dt, me, shares);
+    else if (f) contact_kernel<true, false>(increment_dt, me, shares);
+    else if (r) contact_kernel<false, true>(increment_dt, me, shares);
+    else contact_kernel<false, false>(increment_dt, me, shares);
+#pragma omp barrier
+#pragma omp master
+    lap(times_.contacts);
+    bad = gather_kick(kick, increment_dt, me, shares);
+  }
+  nonfinite_ = bad;
   lap(times_.gather);
 }
 
@@ -752,10 +754,11 @@ void Engine::step() {
   // started from (the set-up's forces), before the drift moves it into the cell list.
   if (nonfinite_) abort_.non_finite(step_, time_);
   const double start = omp_get_wtime();
-  kick_drift();
-  const double drifted = omp_get_wtime();
+  bool rebuild_pairs_now = false, rebuild_walls_now = false;
+  double drifted = start;
+  kick_drift(time_ + dt_, rebuild_pairs_now, rebuild_walls_now, drifted);
   times_.kick_drift += drifted - start;
-  update_neighbor_lists(false, time_ + dt_);
+  rebuild_lists(rebuild_pairs_now, rebuild_walls_now, time_ + dt_);
   times_.neighbor += omp_get_wtime() - drifted;
   force_time_ = static_cast<double>(step_ + 1) * dt_;
   compute_forces(dt_, true);

@@ -185,16 +185,25 @@ class Engine {
   const Vec3Array& torque() const { return t_; }
 
  private:
-  void kick_drift();
+  /// The first half kick and the drift, then whether the neighbour lists need rebuilding (the
+  /// largest displacement from the body's mean, the largest approach to a wall; `t`: the time the
+  /// new positions belong to), in one parallel region. `drifted`: when the drift ended (omp_get_wtime).
+  void kick_drift(double t, bool& rebuild_pairs_now, bool& rebuild_walls_now, double& drifted);
   /// v_pred_, w_pred_ from the current v, ω, F, T, without kick or drift (the set-up's forces;
   /// kick_drift makes them with the kick).
   void predict_velocities();
-  /// `t`: the time the current positions belong to (the walls' positions then).
-  void update_neighbor_lists(bool force, double t);
+  /// Rebuilds the pair list and/or the wall lists; `t`: the time the current positions belong to
+  /// (the walls' positions then).
+  void rebuild_lists(bool pairs, bool walls, double t);
   void rebuild_pairs();
   void rebuild_wall_lists(double t);
   void rebuild_contact_adjacency();
   std::size_t bond_range_begin(std::size_t r) const { return live_bonds_ * r / bond_ranges_; }
+  /// The first sphere of share k of `shares` in every per-sphere loop (kick_drift and its
+  /// neighbour check, gather_kick): equal shares, the same in each loop, so that a thread's
+  /// second loop reads what its first wrote. (Shares that start at the α particles of the bond
+  /// ranges' first bonds were tried: no faster, bench/README.md session 10.)
+  std::size_t sphere_begin(std::size_t k, std::size_t shares) const;
   /// The per-particle bond lists and the thread ranges over the kernel's slots [0, live_bonds_).
   void layout_bonds();
   /// Moves the broken bonds behind the live ones (a stable partition of the slots), so that the
@@ -216,8 +225,11 @@ class Engine {
   /// bond went the scalar way).
   void resum_bond_loads(std::uint32_t p);
   template <bool Friction, bool Rolling>
-  void contact_kernel(double increment_dt);
-  void gather_kick(bool kick, double increment_dt);
+  /// The contacts of share `me` of `shares` (called by each thread of compute_forces' region).
+  void contact_kernel(double increment_dt, std::size_t me, std::size_t shares);
+  /// The sums, the second half kick (when `kick`) and the finiteness check of the spheres of share
+  /// `me` of `shares` (called by each thread of compute_forces' region); true if one is not finite.
+  bool gather_kick(bool kick, double increment_dt, std::size_t me, std::size_t shares);
   template <bool Friction, bool Rolling>
   void wall_contact(std::size_t w, std::size_t p, double increment_dt, Vec3& f, Vec3& t, double& roll);
   double wall_distance(std::size_t w, std::size_t p, double t) const;
@@ -285,6 +297,7 @@ class Engine {
   CellList cells_;
   Vec3Array x_ref_;
   Vec3 mean_ref_ = Vec3::Zero();
+  std::vector<Vec3> mean_chunks_;  // the chunk sums of the positions' mean (team_deterministic_sum)
   double skin_ = 0;
   std::int64_t rebuilds_ = 0;
   std::int64_t scalar_bond_steps_ = 0;

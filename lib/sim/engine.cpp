@@ -303,25 +303,31 @@ void Engine::rebuild_pairs() {
     ni.reserve((ci_.size() + n) / ranges + 16);
     nj.reserve((ci_.size() + n) / ranges + 16);
     std::vector<std::uint32_t> near;
+    // i's intact bond partners, marked while i is searched: intact bonded pairs interact only
+    // through the bond (docs/physics.md "Contacts").
+    std::vector<std::uint8_t> partner(n, 0);
     for (auto i = static_cast<std::uint32_t>(n * k / ranges); i < n * (k + 1) / ranges; ++i) {
+      const std::uint32_t e0 = bond_adj_start_[i], e1 = bond_adj_start_[i + 1];
+      for (std::uint32_t e = e0; e < e1; ++e) {
+        const std::uint32_t b = bond_adj_[e] >> 1;
+        if (bonds_.intact[b]) partner[bonds_.a[b] ^ bonds_.b[b] ^ i] = 1;
+      }
       near.clear();
       cells_.candidates_above(x_, i, near);
-      std::sort(near.begin(), near.end());
-      for (std::uint32_t j : near) {
+      // The pairs within reach that no intact bond joins, then in ascending j (the list's order).
+      std::size_t kept = 0;
+      for (const std::uint32_t j : near) {
         const double cut = r_[i] + r_[j] + skin_;
-        if ((x_[j] - x_[i]).squaredNorm() > cut * cut) continue;
-        // Intact bonded pairs interact only through the bond (docs/physics.md "Contacts").
-        bool bonded = false;
-        for (std::uint32_t e = bond_adj_start_[i]; e < bond_adj_start_[i + 1]; ++e) {
-          const std::uint32_t b = bond_adj_[e] >> 1;
-          if (bonds_.intact[b] && (bonds_.a[b] == j || bonds_.b[b] == j)) {
-            bonded = true;
-            break;
-          }
-        }
-        if (bonded) continue;
+        if ((x_[j] - x_[i]).squaredNorm() <= cut * cut && !partner[j]) near[kept++] = j;
+      }
+      std::sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(kept));
+      for (std::size_t q = 0; q < kept; ++q) {
         ni.push_back(i);
-        nj.push_back(j);
+        nj.push_back(near[q]);
+      }
+      for (std::uint32_t e = e0; e < e1; ++e) {
+        const std::uint32_t b = bond_adj_[e] >> 1;
+        partner[bonds_.a[b] ^ bonds_.b[b] ^ i] = 0;
       }
     }
   }

@@ -169,6 +169,10 @@ class Engine {
   /// |E_total − E_total(0)| / max(E_kin(0) + |work|, 1e-30 J), largest over the samples.
   double max_energy_error() const { return ledger_.max_error(); }
   std::int64_t neighbor_rebuilds() const { return rebuilds_; }
+  /// The Verlet pair list (first particles, second particles; for tests) and its skin (m).
+  const std::vector<std::uint32_t>& contact_first() const { return ci_; }
+  const std::vector<std::uint32_t>& contact_second() const { return cj_; }
+  double neighbor_skin() const { return skin_; }
   /// Bond-steps done by the scalar path since this Engine was built (a spin beyond the lanes'
   /// series, kLaneSpinLimit; a diagnostic, not in a checkpoint).
   std::int64_t scalar_bond_steps() const { return scalar_bond_steps_; }

@@ -105,11 +105,26 @@ dag -j2 >"$WORK/run6.log" 2>&1 || fail "rerun after touching the scene failed"
 snapshot "$WORK/s7"
 stale=$(join "$WORK/s6" "$WORK/s7" | awk '$2 == $3 && $1 !~ /\.(vtu|pvd|time\.json|dat|vars\.gp)$/ && $1 != "./seeds.txt" { print $1 }')
 [ -z "$stale" ] || fail "touching the scene did not remake: $stale"
+# Each run is counted twice: the "+ command" lines of make's log, and the cost sidecars
+# (<output>.time.json, written by pipelines/timed.py after each successful run) that changed. With
+# -j2 the log once held one line fewer than the sidecars (an ASan run of .ci/run, session 10; not
+# reproduced since): so a short log count is accepted when the sidecars show every run, and a
+# count above the expected one (a step run twice) always fails.
 for tool in pack bond simulate label-fragments fit-ellipsoid size-distribution fit-master-curve; do
-  n=$(grep -c "bin/$tool " "$WORK/run6.log")
+  n=$(grep -o "bin/$tool " "$WORK/run6.log" | wc -l)
   want=$ncases
   case $tool in pack | bond | fit-master-curve) want=1 ;; esac
-  [ "$n" = "$want" ] || fail "touching the scene ran $tool $n times, expected $want"
+  case $tool in
+    pack) stem=packing ;; bond) stem=assembly ;; simulate) stem=impact ;; label-fragments) stem=fragments ;;
+    fit-ellipsoid) stem=sizes ;; size-distribution) stem=psd ;; fit-master-curve) stem=master-curve ;;
+  esac
+  made=$(join "$WORK/s6" "$WORK/s7" | awk -v s="/$stem.time.json" '$2 != $3 && substr($1, length($1) - length(s) + 1) == s' | wc -l)
+  [ "$made" = "$want" ] || fail "touching the scene remade $made $stem.time.json sidecars, expected $want"
+  if [ "$n" -gt "$want" ] || { [ "$n" -lt "$want" ] && [ "$made" != "$want" ]; }; then
+    fail "touching the scene ran $tool $n times (log), expected $want"
+  elif [ "$n" -lt "$want" ]; then
+    echo "e2e: note: the log shows $tool $n times, its sidecars $made (a log line lost to -j2 output)"
+  fi
 done
 psd_values >"$WORK/values2"
 diff "$WORK/values1" "$WORK/values2" >/dev/null || fail "the rerun changed results: $(diff "$WORK/values1" "$WORK/values2")"

@@ -30,11 +30,9 @@ TEST(NeighborList, IsTheBruteForceListOfUnbondedPairsWithinReach) {
     s.end_time = 1e-7;
     s.threads = threads;
     s.parallel_min = 1;
-    ImpactModel model = make_impact(scene, a, s);
-    const Vec3Array x = model.particles.position;
-    const std::vector<double> r = model.particles.radius;
-    const Engine e(engine_config(scene, s), model.bounds, std::move(model.particles), std::move(model.bonds),
-                   std::move(model.walls));
+    const Engine e = impact_engine(scene, a, s);
+    const Vec3Array& x = e.position();
+    const std::vector<double>& r = e.radius();
     const double skin = e.neighbor_skin();
     ASSERT_GT(skin, 0);
     std::vector<std::uint32_t> want_i, want_j;

@@ -13,6 +13,100 @@ namespace dembreak {
 
 using ebpm::Dof12;
 
+std::vector<double> BondColumn::values() const {
+  std::vector<double> v(size_);
+  for (std::size_t k = 0; k < size_; ++k) v[k] = (*this)[k];
+  return v;
+}
+
+void BondColumn::assign(const std::vector<double>& v) {
+  for (std::size_t k = 0; k < size_; ++k) (*this)[k] = v[k];
+}
+
+std::vector<BondColumn*> BondState::columns() {
+  // In the order of BondState::Column.
+  return {&fx0, &fx1, &fx2, &fy0, &fy1, &fy2, &fa0, &fa1, &fa2, &ma0, &ma1, &ma2, &mb1, &mb2, &ratio, &half_work,
+          &spin, &inv_area, &radius_over_inertia, &axial, &torsional, &kb_a, &kb_b, &kb_c, &kb_d, &inv_tensile,
+          &inv_compressive, &inv_shear, &alive};
+}
+
+void BondState::bind() {
+  // The first 64-byte boundary in store_ (which holds 7 doubles more than the tiles).
+  const auto raw = reinterpret_cast<std::uintptr_t>(store_.data());
+  base_ = store_.empty() ? nullptr : store_.data() + ((64 - raw % 64) % 64) / sizeof(double);
+  const std::vector<BondColumn*> c = columns();
+  for (std::size_t q = 0; q < c.size(); ++q) {
+    c[q]->base_ = base_ ? base_ + q * kBondTile : nullptr;
+    c[q]->size_ = a.size();
+  }
+}
+
+void BondState::resize(std::size_t m) {
+  a.assign(m, 0);
+  b.assign(m, 0);
+  intact.assign(m, 1);
+  stiffness.assign(m, ebpm::Stiffness{});
+  s_tensile.assign(m, 0.0);
+  s_compressive.assign(m, 0.0);
+  s_shear.assign(m, 0.0);
+  tiles_ = (m + kBondTile - 1) / kBondTile;
+  store_.assign(tiles_ * BondColumn::kStride + 7, 0.0);
+  bind();
+}
+
+BondState::BondState(const BondState& o)
+    : a(o.a),
+      b(o.b),
+      s_tensile(o.s_tensile),
+      s_compressive(o.s_compressive),
+      s_shear(o.s_shear),
+      tension_bending(o.tension_bending),
+      intact(o.intact),
+      stiffness(o.stiffness),
+      store_(o.store_.size(), 0.0),
+      tiles_(o.tiles_) {
+  bind();  // this copy's boundary may sit elsewhere in its store than o's: copy the tiles themselves
+  if (tiles_ > 0) std::copy(o.base_, o.base_ + tiles_ * BondColumn::kStride, base_);
+}
+
+BondState::BondState(BondState&& o) noexcept
+    : a(std::move(o.a)),
+      b(std::move(o.b)),
+      s_tensile(std::move(o.s_tensile)),
+      s_compressive(std::move(o.s_compressive)),
+      s_shear(std::move(o.s_shear)),
+      tension_bending(o.tension_bending),
+      intact(std::move(o.intact)),
+      stiffness(std::move(o.stiffness)),
+      store_(std::move(o.store_)),
+      tiles_(o.tiles_) {
+  bind();  // a moved vector keeps its buffer, so the boundary stays where it was
+  o.tiles_ = 0;
+  o.bind();
+}
+
+BondState& BondState::operator=(const BondState& o) {
+  if (this != &o) *this = BondState(o);
+  return *this;
+}
+
+BondState& BondState::operator=(BondState&& o) noexcept {
+  a = std::move(o.a);
+  b = std::move(o.b);
+  s_tensile = std::move(o.s_tensile);
+  s_compressive = std::move(o.s_compressive);
+  s_shear = std::move(o.s_shear);
+  tension_bending = o.tension_bending;
+  intact = std::move(o.intact);
+  stiffness = std::move(o.stiffness);
+  store_ = std::move(o.store_);
+  tiles_ = o.tiles_;
+  bind();
+  o.tiles_ = 0;
+  o.bind();
+  return *this;
+}
+
 ebpm::Dof12 BondState::load(std::size_t k) const {
   return {fa0[k], fa1[k], fa2[k], ma0[k], ma1[k], ma2[k], -fa0[k], -fa1[k], -fa2[k], -ma0[k], mb1[k], mb2[k]};
 }
@@ -38,14 +132,6 @@ void BondState::set_load(std::size_t k, const Dof12& F) {
 }
 
 namespace {
-/// Every per-bond array of s of doubles, the constants first: one list for building and reordering.
-std::vector<std::vector<double>*> double_fields(BondState& s) {
-  return {&s.inv_area, &s.radius_over_inertia, &s.axial, &s.torsional, &s.kb_a, &s.kb_b, &s.kb_c, &s.kb_d,
-          &s.s_tensile, &s.s_compressive, &s.s_shear, &s.inv_tensile, &s.inv_compressive, &s.inv_shear,
-          &s.fx0, &s.fx1, &s.fx2, &s.fy0, &s.fy1, &s.fy2, &s.fa0, &s.fa1, &s.fa2, &s.ma0, &s.ma1, &s.ma2,
-          &s.mb1, &s.mb2, &s.ratio, &s.half_work, &s.spin, &s.alive};
-}
-
 template <class T>
 void reorder(std::vector<T>& v, const std::vector<std::uint32_t>& order) {
   std::vector<T> out(v.size());
@@ -55,24 +141,33 @@ void reorder(std::vector<T>& v, const std::vector<std::uint32_t>& order) {
 }  // namespace
 
 void permute_bonds(BondState& s, const std::vector<std::uint32_t>& order) {
-  for (auto* v : double_fields(s)) reorder(*v, order);
+  // Column by column through one array of m doubles: a second set of tiles would be a fresh
+  // allocation of the whole state, whose first-touch page faults cost more than the copy (66 ms
+  // for 56,979 bonds on the VM of bench/README.md, session 11).
+  std::vector<double> column(order.size());
+  for (BondColumn* c : s.columns()) {
+    for (std::size_t k = 0; k < order.size(); ++k) column[k] = (*c)[order[k]];
+    for (std::size_t k = 0; k < order.size(); ++k) (*c)[k] = column[k];
+  }
   reorder(s.a, order);
   reorder(s.b, order);
   reorder(s.intact, order);
   reorder(s.stiffness, order);
+  reorder(s.s_tensile, order);
+  reorder(s.s_compressive, order);
+  reorder(s.s_shear, order);
 }
 
 BondState make_bond_state(const BondSet& bonds) {
   const std::size_t m = bonds.size();
   BondState s;
+  s.resize(m);
   s.a = bonds.a;
   s.b = bonds.b;
   s.stiffness = bonds.stiffness;
   s.tension_bending = bonds.tension_bending;
-  for (auto* v : double_fields(s)) v->assign(m, 0.0);
-  s.intact.assign(m, 1);
-  s.alive.assign(m, 1.0);
   for (std::size_t k = 0; k < m; ++k) {
+    s.alive[k] = 1.0;
     const ebpm::Stiffness& K = bonds.stiffness[k];
     s.inv_area[k] = K.inv_area;
     s.radius_over_inertia[k] = K.radius_over_inertia;
@@ -163,14 +258,14 @@ ebpm::EndLoads bond_end_loads(const BondState& s, std::size_t k) {
 namespace {
 constexpr std::size_t kBlock = 128;
 
-// Software prefetch, for bodies whose bond state (≈ 380 B per bond) and particle data outgrow the
-// caches: from 20,000 bonds on (bench/README.md, session 9: 13–19 % off the step from 1e5
-// bonds, 2–4 % dearer below 1e4). Two kinds of stream stall the kernel there. The ~32 columns of
-// the bond state, read in step with the bonds, which the hardware prefetchers do not run far enough
-// ahead on; and the β particles, which the Morton order puts up to n/2 entries away from α (10 % of
-// the bonds more than 2,000 particles). Prefetches change no result. The threshold is
-// kPrefetchFromBonds (bond_kernel.hpp).
-constexpr std::size_t kColumnLead = 2 * kBlock;  // the columns of the block after next
+// Software prefetch, for bodies whose bond state (232 B per bond in the tiles) and particle data
+// outgrow the caches: from 20,000 bonds on (bench/README.md, session 9: 13–19 % off the step from
+// 1e5 bonds, 2–4 % dearer below 1e4; session 11: with the state in tiles, 3–5 % at 1e6 bonds). Two
+// kinds of stream stall the kernel there: the bond state, whose lines each pass reads only some
+// of (pass 1 seven of a tile's 29), and the β particles, which the Morton order puts up to n/2
+// entries away from α (10 % of the bonds more than 2,000 particles). Prefetches change no result.
+// The threshold is kPrefetchFromBonds (bond_kernel.hpp).
+constexpr std::size_t kColumnLead = 2 * kBlock;  // the tiles of the block after next
 constexpr std::size_t kParticleLead = 32;        // the β particle of the bond 32 on
 
 /// What gather_block reads: the particles' x, v, ω (3 doubles each) and the bonds' ends.
@@ -182,33 +277,36 @@ struct GatherInput {
   const std::uint32_t* ib;
 };
 
-/// The large-body prefetch, issued by the gather a group of four bonds at a time: the 16 lines of
-/// one bond-state column of the block after next (32 columns × 16 lines of 64 B per 128 bonds), and
-/// the x, v, ω and load sums of the β particles kParticleLead bonds on. Addresses are formed as
-/// integers: the lines of a narrow column (the indices, the flags) run past the block and may run
-/// past the array, which a prefetch may do and a pointer may not.
+/// The large-body prefetch, issued by the gather a group of four bonds at a time: a share of the
+/// tiles of the block after next (kBlock / kBondTile tiles of kColumns lines, the block's share of
+/// the one stream the state is; 15 lines per group), the ends' indices and ownership flags of the
+/// block after next (the last group), and the x, v, ω and load sums of the β particles
+/// kParticleLead bonds on (both lines of a row that crosses one). Addresses are formed as integers: lines past the last tile or the end
+/// of a narrow array may be named, which a prefetch may do and a pointer may not.
 class Prefetch {
  public:
-  Prefetch(std::initializer_list<const double*> written, std::initializer_list<const double*> read,
-           const std::uint32_t* ia, const std::uint32_t* ib, const std::uint8_t* direct, const double* force,
-           const double* torque)
-      : force_(force), torque_(torque) {
-    for (const double* c : written) add(c, 8);
-    written_ = count_;
-    for (const double* c : read) add(c, 8);
-    add(ia, 4);
-    add(ib, 4);
-    add(direct, 1);
-  }
-  /// For the group of bonds first + l … first + l + 3 (l a multiple of 4) of a range ending at end.
+  Prefetch(const BondState& s, const std::uint8_t* direct, const double* force, const double* torque)
+      : s_(s), direct_(direct), force_(force), torque_(torque) {}
+  /// For the group of bonds first + l … first + l + 3 (l a multiple of 4) of a range ending at end
+  /// (first a multiple of kBondTile).
   void fetch_group(const GatherInput& in, std::size_t first, std::size_t l, std::size_t end) const {
-    const std::size_t c = l >> 2;
-    if (first + kColumnLead < end && c < count_) {
-      const std::uintptr_t p = base_[c] + (first + kColumnLead) * size_[c];
-      if (c < written_) {
-        for (std::uintptr_t o = 0; o < 1024; o += 64) __builtin_prefetch(reinterpret_cast<const void*>(p + o), 1, 3);
+    const std::size_t ahead = first + kColumnLead;
+    if (ahead < end) {
+      constexpr std::size_t kLinesPerGroup = (kBlock / kBondTile * BondState::kColumns + kBlock / 4 - 2) / (kBlock / 4 - 1);
+      static_assert(kLinesPerGroup * (kBlock / 4 - 1) >= kBlock / kBondTile * BondState::kColumns);
+      const std::size_t group = l >> 2;
+      if (group + 1 < kBlock / 4) {
+        const auto p = reinterpret_cast<std::uintptr_t>(s_.tile(ahead)) + group * kLinesPerGroup * 64;
+        const auto stop = reinterpret_cast<std::uintptr_t>(s_.tiles_end());
+        for (std::uintptr_t o = p; o < std::min(p + kLinesPerGroup * 64, stop); o += 64)
+          __builtin_prefetch(reinterpret_cast<const void*>(o), 1, 3);
       } else {
-        for (std::uintptr_t o = 0; o < 1024; o += 64) __builtin_prefetch(reinterpret_cast<const void*>(p + o), 0, 3);
+        for (std::uintptr_t o = 0; o < kBlock * sizeof(std::uint32_t); o += 64) {
+          __builtin_prefetch(reinterpret_cast<const void*>(reinterpret_cast<std::uintptr_t>(in.ia + ahead) + o), 0, 3);
+          __builtin_prefetch(reinterpret_cast<const void*>(reinterpret_cast<std::uintptr_t>(in.ib + ahead) + o), 0, 3);
+        }
+        for (std::uintptr_t o = 0; o < kBlock; o += 64)
+          __builtin_prefetch(reinterpret_cast<const void*>(reinterpret_cast<std::uintptr_t>(direct_ + ahead) + o), 0, 3);
       }
     }
     for (std::size_t k = first + l + kParticleLead; k < std::min(first + l + 4 + kParticleLead, end); ++k) {
@@ -218,18 +316,19 @@ class Prefetch {
       __builtin_prefetch(in.w + j, 0, 3);
       __builtin_prefetch(force_ + j, 1, 3);
       __builtin_prefetch(torque_ + j, 1, 3);
+      // A row's last double: a quarter of the 24-byte rows end on the next line (session 11:
+      // −7.5 % of the kernel at 10⁶ bonds).
+      __builtin_prefetch(in.x + j + 2, 0, 3);
+      __builtin_prefetch(in.v + j + 2, 0, 3);
+      __builtin_prefetch(in.w + j + 2, 0, 3);
+      __builtin_prefetch(force_ + j + 2, 1, 3);
+      __builtin_prefetch(torque_ + j + 2, 1, 3);
     }
   }
 
  private:
-  void add(const void* column, std::size_t size) {
-    base_[count_] = reinterpret_cast<std::uintptr_t>(column);
-    size_[count_++] = size;
-  }
-  static constexpr std::size_t kColumns = kBlock / 4;  // one column per group of four bonds
-  std::uintptr_t base_[kColumns] = {};
-  std::size_t size_[kColumns] = {};
-  std::size_t count_ = 0, written_ = 0;
+  const BondState& s_;
+  const std::uint8_t* direct_;
   const double* force_;
   const double* torque_;
 };
@@ -344,32 +443,15 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void advance_bonds(
   const double* __restrict W = w.data()->data();
   const std::uint32_t* __restrict ia = s.a.data();
   const std::uint32_t* __restrict ib = s.b.data();
-  const double *__restrict inv_area = s.inv_area.data(), *__restrict r_over_i = s.radius_over_inertia.data(),
-               *__restrict axial = s.axial.data(),
-               *__restrict torsional = s.torsional.data(), *__restrict ka = s.kb_a.data(),
-               *__restrict kb = s.kb_b.data(), *__restrict kc = s.kb_c.data(), *__restrict kd = s.kb_d.data(),
-               *__restrict inv_st = s.inv_tensile.data(), *__restrict inv_sc = s.inv_compressive.data(),
-               *__restrict inv_ss = s.inv_shear.data();
-  double *__restrict fx0 = s.fx0.data(), *__restrict fx1 = s.fx1.data(), *__restrict fx2 = s.fx2.data(),
-         *__restrict fy0 = s.fy0.data(), *__restrict fy1 = s.fy1.data(), *__restrict fy2 = s.fy2.data();
-  double *__restrict FA0 = s.fa0.data(), *__restrict FA1 = s.fa1.data(), *__restrict FA2 = s.fa2.data(),
-         *__restrict MA0 = s.ma0.data(), *__restrict MA1 = s.ma1.data(), *__restrict MA2 = s.ma2.data(),
-         *__restrict MB1 = s.mb1.data(), *__restrict MB2 = s.mb2.data();
   double* __restrict SF = out.force;
   double* __restrict ST = out.torque;
   const std::uint8_t* __restrict direct = out.direct;
-  double* __restrict ratio = s.ratio.data();
-  double* __restrict half_work = s.half_work.data();
-  const double* __restrict alive = s.alive.data();
-  double* __restrict spin = s.spin.data();
   const double c_bend = s.tension_bending;
   Scratch g;
 
   // Software prefetch for a body whose state outgrows the caches (see Prefetch).
-  const Prefetch columns({fx0, fx1, fx2, fy0, fy1, fy2, FA0, FA1, FA2, MA0, MA1, MA2, MB1, MB2, ratio, half_work, spin},
-                         {inv_area, r_over_i, axial, torsional, ka, kb, kc, kd, inv_st, inv_sc, inv_ss, alive}, ia, ib,
-                         direct, SF, ST);
-  const Prefetch* prefetch = s.size() >= kPrefetchFromBonds ? &columns : nullptr;
+  const Prefetch tiles(s, direct, SF, ST);
+  const Prefetch* prefetch = s.size() >= kPrefetchFromBonds ? &tiles : nullptr;
   const GatherInput in{X, V, W, ia, ib};
 
   for (std::size_t block = begin; block < end; block += kBlock) {
@@ -378,143 +460,214 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void advance_bonds(
     for (int q = 0; q < 12; ++q) u[q] = g.u[q];
     gather_block(in, block, count, end, prefetch, g);
 
+    // Each pass walks the block's tiles, with the columns it uses as restrict pointers into the
+    // tile and a SIMD loop over the tile's bonds (l indexes the block's scratch, j the tile). One
+    // walk running all three passes per tile was 20 % slower (session 11): two vector iterations
+    // per loop leave the prologues and epilogues a large share.
     // Pass 1 (ebpm::advance, first half): the new axis x̂ = normalise(x_β − x_α), the mid-step
     // axis, the half spin, ŷ carried to mid-step, ẑ_mid, and Δu = (Δd, Δθ) of both ends
     // (Δd = Δt v, Δθ = Δt ω at half-step) in that frame.
+    for (std::size_t l0 = 0, n = 0; l0 < count; l0 += n) {  // the block's tiles (or parts of them)
+      const std::size_t o = (block + l0) % kBondTile;
+      n = std::min(kBondTile - o, count - l0);
+      double* T = s.tile(block + l0) + o;
+      double* __restrict fx0 = T + BondState::kFx0 * kBondTile;
+      double* __restrict fx1 = T + BondState::kFx1 * kBondTile;
+      double* __restrict fx2 = T + BondState::kFx2 * kBondTile;
+      double* __restrict fy0 = T + BondState::kFy0 * kBondTile;
+      double* __restrict fy1 = T + BondState::kFy1 * kBondTile;
+      double* __restrict fy2 = T + BondState::kFy2 * kBondTile;
+      double* __restrict spin = T + BondState::kSpin * kBondTile;
 #pragma omp simd
-    for (std::size_t l = 0; l < count; ++l) {
-      const std::size_t k = block + l;
-      const double d0 = g.d0[l], d1 = g.d1[l], d2 = g.d2[l];
-      const double dn2 = dot3(d0, d1, d2, d0, d1, d2), dinv = 1 / std::sqrt(dn2);
-      const double dq0 = d0 * dinv, dq1 = d1 * dinv, dq2 = d2 * dinv;
-      const double n0 = dn2 > 0 ? dq0 : d0, n1 = dn2 > 0 ? dq1 : d1, n2 = dn2 > 0 ? dq2 : d2;
-      const double x0 = fx0[k], x1 = fx1[k], x2 = fx2[k];
-      const double s0 = x0 + n0, s1 = x1 + n1, s2 = x2 + n2;
-      const double sn2 = dot3(s0, s1, s2, s0, s1, s2), sinv = 1 / std::sqrt(sn2);
-      const double sq0 = s0 * sinv, sq1 = s1 * sinv, sq2 = s2 * sinv;
-      const double m0 = sn2 > 0 ? sq0 : s0, m1 = sn2 > 0 ? sq1 : s1, m2 = sn2 > 0 ? sq2 : s2;
-      const double ta0 = dt * g.wa0[l], ta1 = dt * g.wa1[l], ta2 = dt * g.wa2[l];
-      const double tb0 = dt * g.wb0[l], tb1 = dt * g.wb1[l], tb2 = dt * g.wb2[l];
-      const double half = 0.5 * (0.5 * dot3(ta0 + tb0, ta1 + tb1, ta2 + tb2, m0, m1, m2));
-      double y0, y1, y2;
-      carry3(fy0[k], fy1[k], fy2[k], x0, x1, x2, m0, m1, m2, half, y0, y1, y2);
-      const double z0 = m1 * y2 - m2 * y1, z1 = m2 * y0 - m0 * y2, z2 = m0 * y1 - m1 * y0;
-      const double pa0 = dt * g.va0[l], pa1 = dt * g.va1[l], pa2 = dt * g.va2[l];
-      const double pb0 = dt * g.vb0[l], pb1 = dt * g.vb1[l], pb2 = dt * g.vb2[l];
-      u[0][l] = dot3(pa0, pa1, pa2, m0, m1, m2);
-      u[1][l] = dot3(pa0, pa1, pa2, y0, y1, y2);
-      u[2][l] = dot3(pa0, pa1, pa2, z0, z1, z2);
-      u[3][l] = dot3(ta0, ta1, ta2, m0, m1, m2);
-      u[4][l] = dot3(ta0, ta1, ta2, y0, y1, y2);
-      u[5][l] = dot3(ta0, ta1, ta2, z0, z1, z2);
-      u[6][l] = dot3(pb0, pb1, pb2, m0, m1, m2);
-      u[7][l] = dot3(pb0, pb1, pb2, y0, y1, y2);
-      u[8][l] = dot3(pb0, pb1, pb2, z0, z1, z2);
-      u[9][l] = dot3(tb0, tb1, tb2, m0, m1, m2);
-      u[10][l] = dot3(tb0, tb1, tb2, y0, y1, y2);
-      u[11][l] = dot3(tb0, tb1, tb2, z0, z1, z2);
-      g.n0[l] = n0;
-      g.n1[l] = n1;
-      g.n2[l] = n2;
-      g.m0[l] = m0;
-      g.m1[l] = m1;
-      g.m2[l] = m2;
-      g.y0[l] = y0;
-      g.y1[l] = y1;
-      g.y2[l] = y2;
-      spin[k] = half;
+      for (std::size_t j = 0; j < n; ++j) {
+        const std::size_t l = l0 + j;
+        const double d0 = g.d0[l], d1 = g.d1[l], d2 = g.d2[l];
+        const double dn2 = dot3(d0, d1, d2, d0, d1, d2), dinv = 1 / std::sqrt(dn2);
+        const double dq0 = d0 * dinv, dq1 = d1 * dinv, dq2 = d2 * dinv;
+        const double n0 = dn2 > 0 ? dq0 : d0, n1 = dn2 > 0 ? dq1 : d1, n2 = dn2 > 0 ? dq2 : d2;
+        const double x0 = fx0[j], x1 = fx1[j], x2 = fx2[j];
+        const double s0 = x0 + n0, s1 = x1 + n1, s2 = x2 + n2;
+        const double sn2 = dot3(s0, s1, s2, s0, s1, s2), sinv = 1 / std::sqrt(sn2);
+        const double sq0 = s0 * sinv, sq1 = s1 * sinv, sq2 = s2 * sinv;
+        const double m0 = sn2 > 0 ? sq0 : s0, m1 = sn2 > 0 ? sq1 : s1, m2 = sn2 > 0 ? sq2 : s2;
+        const double ta0 = dt * g.wa0[l], ta1 = dt * g.wa1[l], ta2 = dt * g.wa2[l];
+        const double tb0 = dt * g.wb0[l], tb1 = dt * g.wb1[l], tb2 = dt * g.wb2[l];
+        const double half = 0.5 * (0.5 * dot3(ta0 + tb0, ta1 + tb1, ta2 + tb2, m0, m1, m2));
+        double y0, y1, y2;
+        carry3(fy0[j], fy1[j], fy2[j], x0, x1, x2, m0, m1, m2, half, y0, y1, y2);
+        const double z0 = m1 * y2 - m2 * y1, z1 = m2 * y0 - m0 * y2, z2 = m0 * y1 - m1 * y0;
+        const double pa0 = dt * g.va0[l], pa1 = dt * g.va1[l], pa2 = dt * g.va2[l];
+        const double pb0 = dt * g.vb0[l], pb1 = dt * g.vb1[l], pb2 = dt * g.vb2[l];
+        u[0][l] = dot3(pa0, pa1, pa2, m0, m1, m2);
+        u[1][l] = dot3(pa0, pa1, pa2, y0, y1, y2);
+        u[2][l] = dot3(pa0, pa1, pa2, z0, z1, z2);
+        u[3][l] = dot3(ta0, ta1, ta2, m0, m1, m2);
+        u[4][l] = dot3(ta0, ta1, ta2, y0, y1, y2);
+        u[5][l] = dot3(ta0, ta1, ta2, z0, z1, z2);
+        u[6][l] = dot3(pb0, pb1, pb2, m0, m1, m2);
+        u[7][l] = dot3(pb0, pb1, pb2, y0, y1, y2);
+        u[8][l] = dot3(pb0, pb1, pb2, z0, z1, z2);
+        u[9][l] = dot3(tb0, tb1, tb2, m0, m1, m2);
+        u[10][l] = dot3(tb0, tb1, tb2, y0, y1, y2);
+        u[11][l] = dot3(tb0, tb1, tb2, z0, z1, z2);
+        g.n0[l] = n0;
+        g.n1[l] = n1;
+        g.n2[l] = n2;
+        g.m0[l] = m0;
+        g.m1[l] = m1;
+        g.m2[l] = m2;
+        g.y0[l] = y0;
+        g.y1[l] = y1;
+        g.y2[l] = y2;
+        spin[j] = half;
+      }
     }
 
     // Pass 2 (ebpm::advance, second half): F += K Δu (Eq. 6, ebpm::load_increment), Σ F·Δu in
     // ebpm's component order, and the frame carried on to the new axis with the other half of
     // the spin. Written for a live bond whose spin the series covers; the others keep theirs.
+    for (std::size_t l0 = 0, n = 0; l0 < count; l0 += n) {  // the block's tiles (or parts of them)
+      const std::size_t o = (block + l0) % kBondTile;
+      n = std::min(kBondTile - o, count - l0);
+      double* T = s.tile(block + l0) + o;
+      const double* __restrict axial = T + BondState::kAxial * kBondTile;
+      const double* __restrict torsional = T + BondState::kTorsional * kBondTile;
+      const double* __restrict ka = T + BondState::kKbA * kBondTile;
+      const double* __restrict kb = T + BondState::kKbB * kBondTile;
+      const double* __restrict kc = T + BondState::kKbC * kBondTile;
+      const double* __restrict kd = T + BondState::kKbD * kBondTile;
+      const double* __restrict alive = T + BondState::kAlive * kBondTile;
+      double* __restrict fx0 = T + BondState::kFx0 * kBondTile;
+      double* __restrict fx1 = T + BondState::kFx1 * kBondTile;
+      double* __restrict fx2 = T + BondState::kFx2 * kBondTile;
+      double* __restrict fy0 = T + BondState::kFy0 * kBondTile;
+      double* __restrict fy1 = T + BondState::kFy1 * kBondTile;
+      double* __restrict fy2 = T + BondState::kFy2 * kBondTile;
+      double* __restrict FA0 = T + BondState::kFa0 * kBondTile;
+      double* __restrict FA1 = T + BondState::kFa1 * kBondTile;
+      double* __restrict FA2 = T + BondState::kFa2 * kBondTile;
+      double* __restrict MA0 = T + BondState::kMa0 * kBondTile;
+      double* __restrict MA1 = T + BondState::kMa1 * kBondTile;
+      double* __restrict MA2 = T + BondState::kMa2 * kBondTile;
+      double* __restrict MB1 = T + BondState::kMb1 * kBondTile;
+      double* __restrict MB2 = T + BondState::kMb2 * kBondTile;
+      double* __restrict half_work = T + BondState::kHalfWork * kBondTile;
+      double* __restrict spin = T + BondState::kSpin * kBondTile;
 #pragma omp simd
-    for (std::size_t l = 0; l < count; ++l) {
-      const std::size_t k = block + l;
-      const double half = spin[k];
-      const bool adv = (alive[k] != 0.0) & (std::abs(half) < kLaneSpinLimit);  // & not &&: lane masks
-      const double u0 = u[0][l], u1 = u[1][l], u2 = u[2][l], u3 = u[3][l], u4 = u[4][l], u5 = u[5][l];
-      const double u6 = u[6][l], u7 = u[7][l], u8 = u[8][l], u9 = u[9][l], u10 = u[10][l], u11 = u[11][l];
-      const double fx = axial[k] * (u0 - u6), mx = torsional[k] * (u3 - u9);
-      const double dy = u1 - u7, dz = u2 - u8;
-      const double fy = ka[k] * dy + kb[k] * (u5 + u11), fz = ka[k] * dz - kb[k] * (u4 + u10);
-      const double oF0 = FA0[k], oF1 = FA1[k], oF2 = FA2[k], oF3 = MA0[k], oF4 = MA1[k], oF5 = MA2[k],
-                   oF10 = MB1[k], oF11 = MB2[k];
-      const double F0 = oF0 + fx, F1 = oF1 + fy, F2 = oF2 + fz, F3 = oF3 + mx;
-      const double F4 = oF4 + (-kb[k] * dz + kc[k] * u4 + kd[k] * u10);
-      const double F5 = oF5 + (kb[k] * dy + kc[k] * u5 + kd[k] * u11);
-      const double F10 = oF10 + (-kb[k] * dz + kd[k] * u4 + kc[k] * u10);
-      const double F11 = oF11 + (kb[k] * dy + kd[k] * u5 + kc[k] * u11);
-      double hw = 0;
-      hw += F0 * u0;
-      hw += F1 * u1;
-      hw += F2 * u2;
-      hw += F3 * u3;
-      hw += F4 * u4;
-      hw += F5 * u5;
-      hw += -F0 * u6;
-      hw += -F1 * u7;
-      hw += -F2 * u8;
-      hw += -F3 * u9;
-      hw += F10 * u10;
-      hw += F11 * u11;
-      double e0, e1, e2;
-      carry3(g.y0[l], g.y1[l], g.y2[l], g.m0[l], g.m1[l], g.m2[l], g.n0[l], g.n1[l], g.n2[l], half, e0, e1, e2);
-      const double ohw = half_work[k], ox0 = fx0[k], ox1 = fx1[k], ox2 = fx2[k], oy0 = fy0[k], oy1 = fy1[k],
-                   oy2 = fy2[k];
-      FA0[k] = adv ? F0 : oF0;
-      FA1[k] = adv ? F1 : oF1;
-      FA2[k] = adv ? F2 : oF2;
-      MA0[k] = adv ? F3 : oF3;
-      MA1[k] = adv ? F4 : oF4;
-      MA2[k] = adv ? F5 : oF5;
-      MB1[k] = adv ? F10 : oF10;
-      MB2[k] = adv ? F11 : oF11;
-      half_work[k] = adv ? hw : ohw;
-      fx0[k] = adv ? g.n0[l] : ox0;
-      fx1[k] = adv ? g.n1[l] : ox1;
-      fx2[k] = adv ? g.n2[l] : ox2;
-      fy0[k] = adv ? e0 : oy0;
-      fy1[k] = adv ? e1 : oy1;
-      fy2[k] = adv ? e2 : oy2;
+      for (std::size_t j = 0; j < n; ++j) {
+        const std::size_t l = l0 + j;
+        const double half = spin[j];
+        const bool adv = (alive[j] != 0.0) & (std::abs(half) < kLaneSpinLimit);  // & not &&: lane masks
+        const double u0 = u[0][l], u1 = u[1][l], u2 = u[2][l], u3 = u[3][l], u4 = u[4][l], u5 = u[5][l];
+        const double u6 = u[6][l], u7 = u[7][l], u8 = u[8][l], u9 = u[9][l], u10 = u[10][l], u11 = u[11][l];
+        const double fx = axial[j] * (u0 - u6), mx = torsional[j] * (u3 - u9);
+        const double dy = u1 - u7, dz = u2 - u8;
+        const double fy = ka[j] * dy + kb[j] * (u5 + u11), fz = ka[j] * dz - kb[j] * (u4 + u10);
+        const double oF0 = FA0[j], oF1 = FA1[j], oF2 = FA2[j], oF3 = MA0[j], oF4 = MA1[j], oF5 = MA2[j],
+                     oF10 = MB1[j], oF11 = MB2[j];
+        const double F0 = oF0 + fx, F1 = oF1 + fy, F2 = oF2 + fz, F3 = oF3 + mx;
+        const double F4 = oF4 + (-kb[j] * dz + kc[j] * u4 + kd[j] * u10);
+        const double F5 = oF5 + (kb[j] * dy + kc[j] * u5 + kd[j] * u11);
+        const double F10 = oF10 + (-kb[j] * dz + kd[j] * u4 + kc[j] * u10);
+        const double F11 = oF11 + (kb[j] * dy + kd[j] * u5 + kc[j] * u11);
+        double hw = 0;
+        hw += F0 * u0;
+        hw += F1 * u1;
+        hw += F2 * u2;
+        hw += F3 * u3;
+        hw += F4 * u4;
+        hw += F5 * u5;
+        hw += -F0 * u6;
+        hw += -F1 * u7;
+        hw += -F2 * u8;
+        hw += -F3 * u9;
+        hw += F10 * u10;
+        hw += F11 * u11;
+        double e0, e1, e2;
+        carry3(g.y0[l], g.y1[l], g.y2[l], g.m0[l], g.m1[l], g.m2[l], g.n0[l], g.n1[l], g.n2[l], half, e0, e1, e2);
+        const double ohw = half_work[j], ox0 = fx0[j], ox1 = fx1[j], ox2 = fx2[j], oy0 = fy0[j], oy1 = fy1[j],
+                     oy2 = fy2[j];
+        FA0[j] = adv ? F0 : oF0;
+        FA1[j] = adv ? F1 : oF1;
+        FA2[j] = adv ? F2 : oF2;
+        MA0[j] = adv ? F3 : oF3;
+        MA1[j] = adv ? F4 : oF4;
+        MA2[j] = adv ? F5 : oF5;
+        MB1[j] = adv ? F10 : oF10;
+        MB2[j] = adv ? F11 : oF11;
+        half_work[j] = adv ? hw : ohw;
+        fx0[j] = adv ? g.n0[l] : ox0;
+        fx1[j] = adv ? g.n1[l] : ox1;
+        fx2[j] = adv ? g.n2[l] : ox2;
+        fy0[j] = adv ? e0 : oy0;
+        fy1[j] = adv ? e1 : oy1;
+        fy2[j] = adv ? e2 : oy2;
+      }
     }
 
     // Pass 3: stresses (Eqs 9–13, ebpm::stresses), the failure check (ebpm::failure) on
     // F(t+Δt), and the global end loads (ebpm::end_loads) in the new frame x̂, ŷ, ẑ = x̂ × ŷ.
     // A bond left for the scalar path gets ratio +inf, so that one test (ratio ≥ 1) finds both
     // it and a breaking bond; a broken bond holds no load.
+    for (std::size_t l0 = 0, n = 0; l0 < count; l0 += n) {  // the block's tiles (or parts of them)
+      const std::size_t o = (block + l0) % kBondTile;
+      n = std::min(kBondTile - o, count - l0);
+      double* T = s.tile(block + l0) + o;
+      const double* __restrict inv_area = T + BondState::kInvArea * kBondTile;
+      const double* __restrict r_over_i = T + BondState::kRadiusOverInertia * kBondTile;
+      const double* __restrict inv_st = T + BondState::kInvTensile * kBondTile;
+      const double* __restrict inv_sc = T + BondState::kInvCompressive * kBondTile;
+      const double* __restrict inv_ss = T + BondState::kInvShear * kBondTile;
+      const double* __restrict alive = T + BondState::kAlive * kBondTile;
+      double* __restrict fx0 = T + BondState::kFx0 * kBondTile;
+      double* __restrict fx1 = T + BondState::kFx1 * kBondTile;
+      double* __restrict fx2 = T + BondState::kFx2 * kBondTile;
+      double* __restrict fy0 = T + BondState::kFy0 * kBondTile;
+      double* __restrict fy1 = T + BondState::kFy1 * kBondTile;
+      double* __restrict fy2 = T + BondState::kFy2 * kBondTile;
+      double* __restrict FA0 = T + BondState::kFa0 * kBondTile;
+      double* __restrict FA1 = T + BondState::kFa1 * kBondTile;
+      double* __restrict FA2 = T + BondState::kFa2 * kBondTile;
+      double* __restrict MA0 = T + BondState::kMa0 * kBondTile;
+      double* __restrict MA1 = T + BondState::kMa1 * kBondTile;
+      double* __restrict MA2 = T + BondState::kMa2 * kBondTile;
+      double* __restrict MB1 = T + BondState::kMb1 * kBondTile;
+      double* __restrict MB2 = T + BondState::kMb2 * kBondTile;
+      double* __restrict ratio = T + BondState::kRatio * kBondTile;
+      double* __restrict spin = T + BondState::kSpin * kBondTile;
 #pragma omp simd
-    for (std::size_t l = 0; l < count; ++l) {
-      const std::size_t k = block + l;
-      const bool live = alive[k] != 0.0;
-      const bool flagged = live & !(std::abs(spin[k]) < kLaneSpinLimit);
-      const bool adv = live & !flagged;
-      const double F0 = FA0[k], F1 = FA1[k], F2 = FA2[k], F3 = MA0[k], F4 = MA1[k], F5 = MA2[k], F10 = MB1[k],
-                   F11 = MB2[k];
-      const double ax = -F0 * inv_area[k];
-      const double ma2 = F4 * F4 + F5 * F5, mb2 = F10 * F10 + F11 * F11;
-      const double bend = r_over_i[k] * std::sqrt(ma2 < mb2 ? mb2 : ma2);
-      const double tension = ax + c_bend * bend, compression = bend - ax;
-      const double shear = std::abs(F3) * (0.5 * r_over_i[k]) + std::sqrt(F1 * F1 + F2 * F2) * (4.0 / 3.0 * inv_area[k]);
-      const double rt = tension * inv_st[k], rc = compression * inv_sc[k], rs = shear * inv_ss[k];
-      double worst = rt;
-      worst = worst < rc ? rc : worst;
-      worst = worst < rs ? rs : worst;
-      const bool loads = adv & !(worst >= 1);
-      double G[3], H[3], Q[3];
-      end_loads9(F0, F1, F2, F3, F4, F5, F10, F11, fx0[k], fx1[k], fx2[k], fy0[k], fy1[k], fy2[k], G, H, Q);
-      const double ora = ratio[k];
-      ratio[k] = adv ? worst : flagged ? std::numeric_limits<double>::infinity() : ora;
-      g.o[0][l] = loads ? G[0] : 0.0;
-      g.o[1][l] = loads ? G[1] : 0.0;
-      g.o[2][l] = loads ? G[2] : 0.0;
-      g.o[3][l] = loads ? H[0] : 0.0;
-      g.o[4][l] = loads ? H[1] : 0.0;
-      g.o[5][l] = loads ? H[2] : 0.0;
-      g.o[6][l] = loads ? Q[0] : 0.0;
-      g.o[7][l] = loads ? Q[1] : 0.0;
-      g.o[8][l] = loads ? Q[2] : 0.0;
-      g.loads[l] = loads ? 1.0 : 0.0;
+      for (std::size_t j = 0; j < n; ++j) {
+        const std::size_t l = l0 + j;
+        const bool live = alive[j] != 0.0;
+        const bool flagged = live & !(std::abs(spin[j]) < kLaneSpinLimit);
+        const bool adv = live & !flagged;
+        const double F0 = FA0[j], F1 = FA1[j], F2 = FA2[j], F3 = MA0[j], F4 = MA1[j], F5 = MA2[j], F10 = MB1[j],
+                     F11 = MB2[j];
+        const double ax = -F0 * inv_area[j];
+        const double ma2 = F4 * F4 + F5 * F5, mb2 = F10 * F10 + F11 * F11;
+        const double bend = r_over_i[j] * std::sqrt(ma2 < mb2 ? mb2 : ma2);
+        const double tension = ax + c_bend * bend, compression = bend - ax;
+        const double shear = std::abs(F3) * (0.5 * r_over_i[j]) + std::sqrt(F1 * F1 + F2 * F2) * (4.0 / 3.0 * inv_area[j]);
+        const double rt = tension * inv_st[j], rc = compression * inv_sc[j], rs = shear * inv_ss[j];
+        double worst = rt;
+        worst = worst < rc ? rc : worst;
+        worst = worst < rs ? rs : worst;
+        const bool loads = adv & !(worst >= 1);
+        double G[3], H[3], Q[3];
+        end_loads9(F0, F1, F2, F3, F4, F5, F10, F11, fx0[j], fx1[j], fx2[j], fy0[j], fy1[j], fy2[j], G, H, Q);
+        const double ora = ratio[j];
+        ratio[j] = adv ? worst : flagged ? std::numeric_limits<double>::infinity() : ora;
+        g.o[0][l] = loads ? G[0] : 0.0;
+        g.o[1][l] = loads ? G[1] : 0.0;
+        g.o[2][l] = loads ? G[2] : 0.0;
+        g.o[3][l] = loads ? H[0] : 0.0;
+        g.o[4][l] = loads ? H[1] : 0.0;
+        g.o[5][l] = loads ? H[2] : 0.0;
+        g.o[6][l] = loads ? Q[0] : 0.0;
+        g.o[7][l] = loads ? Q[1] : 0.0;
+        g.o[8][l] = loads ? Q[2] : 0.0;
+        g.loads[l] = loads ? 1.0 : 0.0;
+      }
     }
 
     // The scatter, serial in bond order: each end load added to its particle's sums (or deferred
@@ -528,7 +681,7 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void advance_bonds(
       for (std::size_t l = 0; l < count; ++l) {
         const std::size_t k = block + l;
         if (g.loads[l] == 0.0) {
-          if (alive[k] != 0.0) out.candidates->push_back(static_cast<std::uint32_t>(k));
+          if (s.alive[k] != 0.0) out.candidates->push_back(static_cast<std::uint32_t>(k));
           continue;
         }
         double* Fa = SF + 3 * static_cast<std::size_t>(ia[k]);
@@ -551,7 +704,7 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void advance_bonds(
     for (std::size_t l = 0; l < count; ++l) {
       const std::size_t k = block + l;
       if (g.loads[l] == 0.0) {  // a live bond that applies no load has ratio ≥ 1: breaking, or flagged
-        if (alive[k] != 0.0) out.candidates->push_back(static_cast<std::uint32_t>(k));
+        if (s.alive[k] != 0.0) out.candidates->push_back(static_cast<std::uint32_t>(k));
         continue;
       }
       const std::uint32_t pa = ia[k], pb = ib[k];

@@ -31,26 +31,65 @@ inline constexpr double kLaneSpinLimit = 1e-2;
 /// (bond_kernel.cpp, Prefetch): where ≈ 380 B of state per bond outgrow the caches.
 inline constexpr std::size_t kPrefetchFromBonds = 20000;
 
-/// The bond state of a run, structure of arrays, in bond order.
+/// Bonds per tile of the bond state (an array of structures of arrays): a tile holds the
+/// kernel's columns of kBondTile consecutive bonds, one 64-byte line per column, the lines of a
+/// tile contiguous and the tiles in bond order. The kernel then walks the state as one stream of
+/// memory, front to back, instead of ~30 streams (one per column), which the hardware prefetchers
+/// do not keep up with and whose entries of one bond share a cache set when the columns are
+/// page-aligned. bench/README.md, session 11: the bond kernel at 10^6 bonds 43.8 → … ms per step.
+inline constexpr std::size_t kBondTile = 8;
+
+/// One per-bond column of doubles in BondState's tiles. Entry k is at tile k / kBondTile, the
+/// column's line in it, lane k % kBondTile.
+class BondColumn {
+ public:
+  double& operator[](std::size_t k) { return base_[(k / kBondTile) * kStride + k % kBondTile]; }
+  const double& operator[](std::size_t k) const { return base_[(k / kBondTile) * kStride + k % kBondTile]; }
+  std::size_t size() const { return size_; }
+  /// The column by bond, as one array (for files).
+  std::vector<double> values() const;
+  /// Sets every entry from v (v.size() == size()).
+  void assign(const std::vector<double>& v);
+
+  /// Doubles from one tile to the next.
+  static constexpr std::size_t kStride = 29 * kBondTile;
+
+ private:
+  friend struct BondState;
+  double* base_ = nullptr;
+  std::size_t size_ = 0;
+};
+
+/// The bond state of a run in bond order: the kernel's doubles in tiles (kBondTile), the rest as
+/// arrays.
 struct BondState {
+  BondState() = default;
+  BondState(const BondState& o);
+  BondState(BondState&& o) noexcept;
+  BondState& operator=(const BondState& o);
+  BondState& operator=(BondState&& o) noexcept;
+  /// m bonds: every column zero, the arrays sized.
+  void resize(std::size_t m);
   std::size_t size() const { return a.size(); }
   std::vector<std::uint32_t> a, b;  // ends α, β
-  // Constants of Eq. 6 and the sections (ebpm::Stiffness: 1/A, r/I), and the K entries of the
-  // bending blocks: kb_a = 12 s, kb_b = 6 s L, kb_c = (4 + φ) s L², kb_d = (2 − φ) s L².
-  std::vector<double> inv_area, radius_over_inertia, axial, torsional, kb_a, kb_b, kb_c, kb_d;
-  std::vector<double> s_tensile, s_compressive, s_shear;  // S_T, S_C, S_S
-  std::vector<double> inv_tensile, inv_compressive, inv_shear;  // their reciprocals, for the lanes
-  double tension_bending = 1.0;  // c of σ_T = F_βx/A + c r_b|M⊥|/I (ebpm::stresses)
-  std::vector<double> fx0, fx1, fx2, fy0, fy1, fy2;  // frame x̂ and ŷ
+  // The tiles' columns, in the order they lie in a tile (Column): first those the kernel writes,
+  // then those it only reads.
+  BondColumn fx0, fx1, fx2, fy0, fy1, fy2;  // frame x̂ and ŷ
   // The end loads F = K u in local components. F_β (force) = −F_α and M_βx = −M_αx exactly, so
   // only these eight are stored.
-  std::vector<double> fa0, fa1, fa2, ma0, ma1, ma2, mb1, mb2;
-  std::vector<double> ratio;      // stress / strength, the largest of Eqs 9–13
-  std::vector<double> half_work;  // Σ F·Δu of the step (for the energy of a breaking bond)
-  std::vector<double> spin;       // the step's half spin about the axis: ≥ kLaneSpinLimit → scalar path
+  BondColumn fa0, fa1, fa2, ma0, ma1, ma2, mb1, mb2;
+  BondColumn ratio;      // stress / strength, the largest of Eqs 9–13
+  BondColumn half_work;  // Σ F·Δu of the step (for the energy of a breaking bond)
+  BondColumn spin;       // the step's half spin about the axis: ≥ kLaneSpinLimit → scalar path
+  // Constants of Eq. 6 and the sections (ebpm::Stiffness: 1/A, r/I), and the K entries of the
+  // bending blocks: kb_a = 12 s, kb_b = 6 s L, kb_c = (4 + φ) s L², kb_d = (2 − φ) s L².
+  BondColumn inv_area, radius_over_inertia, axial, torsional, kb_a, kb_b, kb_c, kb_d;
+  BondColumn inv_tensile, inv_compressive, inv_shear;  // 1 / S_T, 1 / S_C, 1 / S_S, for the lanes
+  BondColumn alive;  // /bonds/intact as 1 or 0, as the lanes read it (an integer flag mixed with
+                     // the lanes' double masks stops the compiler from vectorising)
+  std::vector<double> s_tensile, s_compressive, s_shear;  // S_T, S_C, S_S (the scalar path's)
+  double tension_bending = 1.0;  // c of σ_T = F_βx/A + c r_b|M⊥|/I (ebpm::stresses)
   std::vector<std::uint8_t> intact;   // /bonds/intact
-  std::vector<double> alive;  // the same, 1 or 0, as the lanes read it (an integer flag mixed with
-                              // the lanes' double masks stops the compiler from vectorising)
   /// Marks bond k broken.
   void set_broken(std::size_t k) {
     intact[k] = 0;
@@ -64,6 +103,27 @@ struct BondState {
   void set_frame(std::size_t k, const ebpm::Frame& f);
   ebpm::Frame frame(std::size_t k) const { return {Vec3(fx0[k], fx1[k], fx2[k]), Vec3(fy0[k], fy1[k], fy2[k])}; }
   ebpm::Strengths strength(std::size_t k) const { return {s_tensile[k], s_compressive[k], s_shear[k]}; }
+
+  /// The columns' lines in a tile (the kernel addresses a tile's columns by these).
+  enum Column : std::size_t {
+    kFx0, kFx1, kFx2, kFy0, kFy1, kFy2, kFa0, kFa1, kFa2, kMa0, kMa1, kMa2, kMb1, kMb2, kRatio, kHalfWork, kSpin,
+    kInvArea, kRadiusOverInertia, kAxial, kTorsional, kKbA, kKbB, kKbC, kKbD, kInvTensile, kInvCompressive,
+    kInvShear, kAlive, kColumns
+  };
+  static_assert(kColumns * kBondTile == BondColumn::kStride);
+  /// Every tiled column, in tile order.
+  std::vector<BondColumn*> columns();
+  /// The tile holding bond k: column c of its bonds from tile(k) + c·kBondTile.
+  double* tile(std::size_t k) { return base_ + (k / kBondTile) * BondColumn::kStride; }
+  const double* tile(std::size_t k) const { return base_ + (k / kBondTile) * BondColumn::kStride; }
+  /// One past the last tile's doubles.
+  const double* tiles_end() const { return base_ + tiles_ * BondColumn::kStride; }
+
+ private:
+  void bind();
+  std::vector<double> store_;  // the tiles, from the first 64-byte boundary in it (base_)
+  double* base_ = nullptr;
+  std::size_t tiles_ = 0;
 };
 
 BondState make_bond_state(const BondSet& bonds);

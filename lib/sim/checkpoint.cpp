@@ -25,16 +25,16 @@ std::vector<T> from_i64(const std::vector<std::int64_t>& v) {
   for (auto x : v) out.push_back(static_cast<T>(x));
   return out;
 }
-/// The per-bond double datasets of a checkpoint and the arrays they hold, one list for writing
-/// (const) and reading.
-template <class State, class Times>
-auto bond_datasets(State& B, Times& break_time) {
+/// The per-bond state columns of a checkpoint and the datasets that hold them, one list for
+/// writing (const) and reading (/bonds/break_time, by bond, is written beside them).
+template <class State>
+auto bond_datasets(State& B) {
   using Ptr = decltype(&B.fx0);
   return std::vector<std::pair<const char*, Ptr>>{
       {"frame_x0", &B.fx0}, {"frame_x1", &B.fx1}, {"frame_x2", &B.fx2}, {"frame_y0", &B.fy0}, {"frame_y1", &B.fy1},
       {"frame_y2", &B.fy2}, {"load_fa0", &B.fa0}, {"load_fa1", &B.fa1}, {"load_fa2", &B.fa2}, {"load_ma0", &B.ma0},
       {"load_ma1", &B.ma1}, {"load_ma2", &B.ma2}, {"load_mb1", &B.mb1}, {"load_mb2", &B.mb2}, {"ratio", &B.ratio},
-      {"half_work", &B.half_work}, {"spin", &B.spin}, {"break_time", &break_time}};
+      {"half_work", &B.half_work}, {"spin", &B.spin}};
 }
 }  // namespace
 
@@ -60,8 +60,8 @@ void Engine::save_state(H5Writer& out, const std::string& g) const {
   out.write_f64(g + "/particles/dissipated", dissipated_);
   out.write_f64(g + "/particles/wall_work", wall_work_);
   // Bonds.
-  const auto bond_fields = bond_datasets(B, break_time_);
-  for (const auto& [name, v] : bond_fields) out.write_f64(g + "/bonds/" + name, *v);
+  for (const auto& [name, column] : bond_datasets(B)) out.write_f64(g + "/bonds/" + name, column->values());
+  out.write_f64(g + "/bonds/break_time", break_time_);
   out.write_u8(g + "/bonds/intact", B.intact);
   out.write_i8(g + "/bonds/failure_mode", mode_);
   // Particle–particle contacts with their tangential history.
@@ -135,8 +135,8 @@ void Engine::load_state(const H5Reader& in, const std::string& g) {
   wall_work_ = in.read_f64(g + "/particles/wall_work", n);
   restore_bond_order();
   BondState& B = bonds_;
-  const auto bond_fields = bond_datasets(B, break_time_);
-  for (const auto& [name, v] : bond_fields) *v = in.read_f64(g + "/bonds/" + name, m);
+  for (const auto& [name, column] : bond_datasets(B)) column->assign(in.read_f64(g + "/bonds/" + name, m));
+  break_time_ = in.read_f64(g + "/bonds/break_time", m);
   B.intact = from_i64<std::uint8_t>(in.read_int(g + "/bonds/intact", m));
   intact_ = B.intact;
   for (std::size_t b = 0; b < B.size(); ++b) {

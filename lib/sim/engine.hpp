@@ -202,7 +202,11 @@ class Engine {
   void rebuild_pairs();
   void rebuild_wall_lists(double t);
   void rebuild_contact_adjacency();
-  std::size_t bond_range_begin(std::size_t r) const { return live_bonds_ * r / bond_ranges_; }
+  /// The first slot of bond range r (r = bond_ranges_: the end): equal shares, each begun at a
+  /// tile of the bond state (BondState::tile) so that the kernel's blocks are whole tiles.
+  std::size_t bond_range_begin(std::size_t r) const {
+    return r == bond_ranges_ ? live_bonds_ : live_bonds_ * r / bond_ranges_ / kBondTile * kBondTile;
+  }
   /// The first sphere of share k of `shares` in every per-sphere loop (kick_drift and its
   /// neighbour check, gather_kick): equal shares, the same in each loop, so that a thread's
   /// second loop reads what its first wrote. (Shares that start at the α particles of the bond

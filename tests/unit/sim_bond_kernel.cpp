@@ -123,7 +123,7 @@ void expect_lanes_equal_the_scalar_path(std::size_t n, double tension_bending) {
   const BondState &L = lanes.state, &S = scalar.state;
   int compared = 0;
   for (std::size_t k = 0; k < n; ++k) {
-    const std::vector<std::pair<const std::vector<double>*, const std::vector<double>*>> fields = {
+    const std::vector<std::pair<const BondColumn*, const BondColumn*>> fields = {
         {&L.fx0, &S.fx0}, {&L.fx1, &S.fx1}, {&L.fx2, &S.fx2}, {&L.fy0, &S.fy0}, {&L.fy1, &S.fy1},
         {&L.fy2, &S.fy2}, {&L.fa0, &S.fa0}, {&L.fa1, &S.fa1}, {&L.fa2, &S.fa2}, {&L.ma0, &S.ma0},
         {&L.ma1, &S.ma1}, {&L.ma2, &S.ma2}, {&L.mb1, &S.mb1}, {&L.mb2, &S.mb2}, {&L.ratio, &S.ratio},
@@ -204,6 +204,10 @@ TEST(BondKernel, RangesWithDeferredEndsSumLikeOneRange) {
 
   const std::size_t ranges = 3;
   auto begin_of = [&](std::size_t q) { return m * q / ranges; };
+  // Ranges that begin inside a tile of the bond state (the engine's begin at one): the kernel's
+  // partial tiles are covered too.
+  ASSERT_NE(begin_of(1) % kBondTile, 0u);
+  ASSERT_NE(begin_of(2) % kBondTile, 0u);
   auto range_of = [&](std::size_t b) {
     std::size_t q = 0;
     while (q + 1 < ranges && b >= begin_of(q + 1)) ++q;
@@ -247,15 +251,17 @@ TEST(BondKernel, PermuteBondsMovesEveryPerBondArray) {
   BondState p = c.state;
   permute_bonds(p, order);
   const BondState& s = c.state;
-  using Col = std::vector<double> BondState::*;
-  for (Col col : {&BondState::inv_area, &BondState::radius_over_inertia, &BondState::axial, &BondState::torsional,
-                  &BondState::kb_a, &BondState::kb_b, &BondState::kb_c, &BondState::kb_d, &BondState::s_tensile,
-                  &BondState::s_compressive, &BondState::s_shear, &BondState::inv_tensile,
-                  &BondState::inv_compressive, &BondState::inv_shear, &BondState::fx0, &BondState::fx1,
-                  &BondState::fx2, &BondState::fy0, &BondState::fy1, &BondState::fy2, &BondState::fa0,
-                  &BondState::fa1, &BondState::fa2, &BondState::ma0, &BondState::ma1, &BondState::ma2,
-                  &BondState::mb1, &BondState::mb2, &BondState::ratio, &BondState::half_work, &BondState::spin,
-                  &BondState::alive})
+  using Tiled = BondColumn BondState::*;
+  for (Tiled col : {&BondState::inv_area, &BondState::radius_over_inertia, &BondState::axial, &BondState::torsional,
+                    &BondState::kb_a, &BondState::kb_b, &BondState::kb_c, &BondState::kb_d, &BondState::inv_tensile,
+                    &BondState::inv_compressive, &BondState::inv_shear, &BondState::fx0, &BondState::fx1,
+                    &BondState::fx2, &BondState::fy0, &BondState::fy1, &BondState::fy2, &BondState::fa0,
+                    &BondState::fa1, &BondState::fa2, &BondState::ma0, &BondState::ma1, &BondState::ma2,
+                    &BondState::mb1, &BondState::mb2, &BondState::ratio, &BondState::half_work, &BondState::spin,
+                    &BondState::alive})
+    for (std::size_t k = 0; k < order.size(); ++k) ASSERT_TRUE(same((p.*col)[k], (s.*col)[order[k]])) << k;
+  using Array = std::vector<double> BondState::*;
+  for (Array col : {&BondState::s_tensile, &BondState::s_compressive, &BondState::s_shear})
     for (std::size_t k = 0; k < order.size(); ++k) ASSERT_TRUE(same((p.*col)[k], (s.*col)[order[k]])) << k;
   for (std::size_t k = 0; k < order.size(); ++k) {
     EXPECT_EQ(p.a[k], s.a[order[k]]);

@@ -7,11 +7,11 @@ set -eu
 if [ $# -lt 2 ]; then echo "plot.sh: error: usage: plot.sh OUT.png LABEL=TABLE.tsv..." >&2; exit 2; fi
 out=$1; shift
 plots_cost=""; plots_mem=""; i=0
-colours=("#1b9e77" "#d95f02" "#7570b3" "#e7298a" "#66a61e")
+colours=("#1b9e77" "#d95f02" "#7570b3" "#e7298a" "#66a61e" "#a6761d")
 for arg in "$@"; do
   label=${arg%%=*}; table=${arg#*=}
   [ -r "$table" ] || { echo "plot.sh: error: $table: cannot read" >&2; exit 2; }
-  c=${colours[$((i % 5))]}
+  c=${colours[$((i % 6))]}
   plots_cost+="'$table' using 1:3 with linespoints pt 7 ps 1.4 lw 2 lc rgb '$c' title '$label', "
   plots_mem+="'$table' using 1:4 with linespoints pt 7 ps 1.4 lw 2 lc rgb '$c' title '$label', "
   i=$((i + 1))

@@ -36,7 +36,9 @@ inline constexpr std::size_t kPrefetchFromBonds = 20000;
 /// tile contiguous and the tiles in bond order. The kernel then walks the state as one stream of
 /// memory, front to back, instead of ~30 streams (one per column), which the hardware prefetchers
 /// do not keep up with and whose entries of one bond share a cache set when the columns are
-/// page-aligned. bench/README.md, session 11: the bond kernel at 10^6 bonds 43.8 → … ms per step.
+/// page-aligned. bench/README.md, session 11: the bond kernel at 10^6 bonds 43.1–43.7 → 37.5–37.9
+/// ms per step, at 3·10^4 573–587 → 536–544 µs; one line per column is what keeps the stream
+/// cheap (tiles of 16 bonds were slower at every size).
 inline constexpr std::size_t kBondTile = 8;
 
 /// One per-bond column of doubles in BondState's tiles. Entry k is at tile k / kBondTile, the

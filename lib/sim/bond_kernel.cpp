@@ -20,10 +20,11 @@ std::vector<double> BondColumn::values() const {
 }
 
 void BondColumn::assign(const std::vector<double>& v) {
+  assert(v.size() == size_);
   for (std::size_t k = 0; k < size_; ++k) (*this)[k] = v[k];
 }
 
-std::vector<BondColumn*> BondState::columns() {
+std::array<BondColumn*, BondState::kColumns> BondState::columns() {
   // In the order of BondState::Column.
   return {&fx0, &fx1, &fx2, &fy0, &fy1, &fy2, &fa0, &fa1, &fa2, &ma0, &ma1, &ma2, &mb1, &mb2, &ratio, &half_work,
           &spin, &inv_area, &radius_over_inertia, &axial, &torsional, &kb_a, &kb_b, &kb_c, &kb_d, &inv_tensile,
@@ -34,7 +35,7 @@ void BondState::bind() {
   // The first 64-byte boundary in store_ (which holds 7 doubles more than the tiles).
   const auto raw = reinterpret_cast<std::uintptr_t>(store_.data());
   base_ = store_.empty() ? nullptr : store_.data() + ((64 - raw % 64) % 64) / sizeof(double);
-  const std::vector<BondColumn*> c = columns();
+  const std::array<BondColumn*, kColumns> c = columns();
   for (std::size_t q = 0; q < c.size(); ++q) {
     c[q]->base_ = base_ ? base_ + q * kBondTile : nullptr;
     c[q]->size_ = a.size();
@@ -91,6 +92,7 @@ BondState& BondState::operator=(const BondState& o) {
 }
 
 BondState& BondState::operator=(BondState&& o) noexcept {
+  if (this == &o) return *this;
   a = std::move(o.a);
   b = std::move(o.b);
   s_tensile = std::move(o.s_tensile);
@@ -287,8 +289,7 @@ class Prefetch {
  public:
   Prefetch(const BondState& s, const std::uint8_t* direct, const double* force, const double* torque)
       : s_(s), direct_(direct), force_(force), torque_(torque) {}
-  /// For the group of bonds first + l … first + l + 3 (l a multiple of 4) of a range ending at end
-  /// (first a multiple of kBondTile).
+  /// For the group of bonds first + l … first + l + 3 (l a multiple of 4) of a range ending at end.
   void fetch_group(const GatherInput& in, std::size_t first, std::size_t l, std::size_t end) const {
     const std::size_t ahead = first + kColumnLead;
     if (ahead < end) {

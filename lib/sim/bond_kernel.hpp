@@ -15,6 +15,8 @@
 // (BondLoadSums) right after computing them, in bond order, which is the order the engine's
 // gather has always summed a particle's bonds in; so the sums are bitwise those of a gather.
 #include <cstdint>
+#include <array>
+#include <cassert>
 #include <vector>
 
 #include "core/vec.hpp"
@@ -28,7 +30,8 @@ namespace dembreak {
 inline constexpr double kLaneSpinLimit = 1e-2;
 
 /// From this many bonds on, advance_bonds prefetches the bond state and the β particles in software
-/// (bond_kernel.cpp, Prefetch): where ≈ 380 B of state per bond outgrow the caches.
+/// (bond_kernel.cpp, Prefetch): where the state (232 B per bond in the tiles) and the particles
+/// outgrow the caches.
 inline constexpr std::size_t kPrefetchFromBonds = 20000;
 
 /// Bonds per tile of the bond state (an array of structures of arrays): a tile holds the
@@ -45,8 +48,19 @@ inline constexpr std::size_t kBondTile = 8;
 /// column's line in it, lane k % kBondTile.
 class BondColumn {
  public:
-  double& operator[](std::size_t k) { return base_[(k / kBondTile) * kStride + k % kBondTile]; }
-  const double& operator[](std::size_t k) const { return base_[(k / kBondTile) * kStride + k % kBondTile]; }
+  BondColumn() = default;
+  // A column is a view into its BondState's tiles: copying one would share them, so it cannot be
+  // copied (BondState's copies bind their own columns).
+  BondColumn(const BondColumn&) = delete;
+  BondColumn& operator=(const BondColumn&) = delete;
+  double& operator[](std::size_t k) {
+    assert(k < size_);  // the last tile's padding is inside the allocation, where ASan cannot see
+    return base_[(k / kBondTile) * kStride + k % kBondTile];
+  }
+  const double& operator[](std::size_t k) const {
+    assert(k < size_);
+    return base_[(k / kBondTile) * kStride + k % kBondTile];
+  }
   std::size_t size() const { return size_; }
   /// The column by bond, as one array (for files).
   std::vector<double> values() const;
@@ -114,7 +128,7 @@ struct BondState {
   };
   static_assert(kColumns * kBondTile == BondColumn::kStride);
   /// Every tiled column, in tile order.
-  std::vector<BondColumn*> columns();
+  std::array<BondColumn*, kColumns> columns();
   /// The tile holding bond k: column c of its bonds from tile(k) + c·kBondTile.
   double* tile(std::size_t k) { return base_ + (k / kBondTile) * BondColumn::kStride; }
   const double* tile(std::size_t k) const { return base_ + (k / kBondTile) * BondColumn::kStride; }

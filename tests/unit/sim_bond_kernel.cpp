@@ -8,8 +8,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <iostream>
+#include <utility>
+#include <vector>
 
 #include "core/rng.hpp"
 #include "sim/bond_kernel.hpp"
@@ -155,7 +158,7 @@ void expect_lanes_equal_the_scalar_path(std::size_t n, double tension_bending) {
 }
 
 TEST_P(BondKernelConvention, LanesEqualTheScalarEbpmFunctionsBitForBit) {
-  expect_lanes_equal_the_scalar_path(1000, GetParam());  // several blocks, and a remainder
+  expect_lanes_equal_the_scalar_path(1003, GetParam());  // several blocks, a remainder, a partial tile
 }
 
 // A body large enough for the kernel's software prefetch (which must change nothing; its addresses
@@ -242,6 +245,63 @@ TEST(BondKernel, RangesWithDeferredEndsSumLikeOneRange) {
   EXPECT_GT(whole.force[np / 2].norm(), 0.0);
 }
 
+/// Every tiled column of BondState, listed here independently of BondState::columns().
+std::vector<BondColumn BondState::*> tiled_columns() {
+  return {&BondState::inv_area, &BondState::radius_over_inertia, &BondState::axial, &BondState::torsional,
+          &BondState::kb_a, &BondState::kb_b, &BondState::kb_c, &BondState::kb_d, &BondState::inv_tensile,
+          &BondState::inv_compressive, &BondState::inv_shear, &BondState::fx0, &BondState::fx1,
+          &BondState::fx2, &BondState::fy0, &BondState::fy1, &BondState::fy2, &BondState::fa0,
+          &BondState::fa1, &BondState::fa2, &BondState::ma0, &BondState::ma1, &BondState::ma2,
+          &BondState::mb1, &BondState::mb2, &BondState::ratio, &BondState::half_work, &BondState::spin,
+          &BondState::alive};
+}
+
+/// t holds what s holds, in every tiled column and array, bit for bit.
+::testing::AssertionResult same_bonds(const BondState& t, const BondState& s) {
+  if (t.size() != s.size()) return ::testing::AssertionFailure() << t.size() << " bonds, expected " << s.size();
+  for (auto col : tiled_columns())
+    for (std::size_t k = 0; k < s.size(); ++k)
+      if (!same((t.*col)[k], (s.*col)[k])) return ::testing::AssertionFailure() << "bond " << k << " differs";
+  if (t.a != s.a || t.b != s.b || t.intact != s.intact) return ::testing::AssertionFailure() << "ends or flags differ";
+  for (std::size_t k = 0; k < s.size(); ++k)
+    if (!same(t.s_tensile[k], s.s_tensile[k]) || !same(t.s_shear[k], s.s_shear[k]))
+      return ::testing::AssertionFailure() << "strengths of bond " << k << " differ";
+  return ::testing::AssertionSuccess();
+}
+
+TEST(BondKernel, CopiesAndMovesOfTheStateHoldTheSameBonds) {
+  // The tiles sit at the first 64-byte boundary of each state's own allocation, so a copy must copy
+  // the tiles, not the allocation; its columns must point into its own tiles (a write to the copy
+  // leaves the original as it was); a moved-from state must take a new state.
+  const Case c = make_case(37, 5, 2e-8, 1.0);  // 37 bonds: the last tile partial
+  const BondState& s = c.state;
+  std::vector<BondState> copies;
+  std::vector<std::vector<char>> spacers;  // allocations in between, so that the copies' offsets differ
+  for (std::size_t i = 0; i < 8; ++i) {
+    spacers.emplace_back(16 * i + 8);
+    copies.emplace_back(s);
+  }
+  for (const BondState& t : copies) {
+    EXPECT_TRUE(same_bonds(t, s));
+    EXPECT_EQ(reinterpret_cast<std::uintptr_t>(t.tile(0)) % 64, 0u);
+  }
+  BondState assigned;
+  assigned = s;
+  EXPECT_TRUE(same_bonds(assigned, s));
+  assigned.fa0[36] = 1.5;  // the copy's own tiles
+  EXPECT_FALSE(same(s.fa0[36], 1.5));
+  const BondState& alias = assigned;
+  assigned = alias;  // self-assignment keeps the state
+  EXPECT_TRUE(same(assigned.fa0[36], 1.5));
+  BondState moved(std::move(assigned));
+  EXPECT_TRUE(same(moved.fa0[36], 1.5));
+  assigned = s;  // a moved-from state takes a new one
+  EXPECT_TRUE(same_bonds(assigned, s));
+  BondState& self = moved;
+  moved = std::move(self);  // self-move keeps the state
+  EXPECT_TRUE(same(moved.fa0[36], 1.5));
+}
+
 TEST(BondKernel, PermuteBondsMovesEveryPerBondArray) {
   // Slot k after the permutation holds what slot order[k] held, in every array the kernel and the
   // engine read (listed here independently of permute_bonds' own list).
@@ -251,14 +311,7 @@ TEST(BondKernel, PermuteBondsMovesEveryPerBondArray) {
   BondState p = c.state;
   permute_bonds(p, order);
   const BondState& s = c.state;
-  using Tiled = BondColumn BondState::*;
-  for (Tiled col : {&BondState::inv_area, &BondState::radius_over_inertia, &BondState::axial, &BondState::torsional,
-                    &BondState::kb_a, &BondState::kb_b, &BondState::kb_c, &BondState::kb_d, &BondState::inv_tensile,
-                    &BondState::inv_compressive, &BondState::inv_shear, &BondState::fx0, &BondState::fx1,
-                    &BondState::fx2, &BondState::fy0, &BondState::fy1, &BondState::fy2, &BondState::fa0,
-                    &BondState::fa1, &BondState::fa2, &BondState::ma0, &BondState::ma1, &BondState::ma2,
-                    &BondState::mb1, &BondState::mb2, &BondState::ratio, &BondState::half_work, &BondState::spin,
-                    &BondState::alive})
+  for (auto col : tiled_columns())
     for (std::size_t k = 0; k < order.size(); ++k) ASSERT_TRUE(same((p.*col)[k], (s.*col)[order[k]])) << k;
   using Array = std::vector<double> BondState::*;
   for (Array col : {&BondState::s_tensile, &BondState::s_compressive, &BondState::s_shear})

@@ -54,7 +54,7 @@ class BondColumn {
   BondColumn(const BondColumn&) = delete;
   BondColumn& operator=(const BondColumn&) = delete;
   double& operator[](std::size_t k) {
-    assert(k < size_);  // the last tile's padding is inside the allocation, where ASan cannot see
+    assert(k < size_);  // Debug builds: the last tile's padding is allocated, so ASan cannot see past k
     return base_[(k / kBondTile) * kStride + k % kBondTile];
   }
   const double& operator[](std::size_t k) const {

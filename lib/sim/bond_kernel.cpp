@@ -283,8 +283,9 @@ struct GatherInput {
 /// tiles of the block after next (kBlock / kBondTile tiles of kColumns lines, the block's share of
 /// the one stream the state is; 15 lines per group), the ends' indices and ownership flags of the
 /// block after next (the last group), and the x, v, ω and load sums of the β particles
-/// kParticleLead bonds on (both lines of a row that crosses one). Addresses are formed as integers: lines past the last tile or the end
-/// of a narrow array may be named, which a prefetch may do and a pointer may not.
+/// kParticleLead bonds on (both lines of a row that crosses one). Addresses are formed as
+/// integers: lines past the last tile or the end of a narrow array may be named, which a prefetch
+/// may do and a pointer may not.
 class Prefetch {
  public:
   Prefetch(const BondState& s, const std::uint8_t* direct, const double* force, const double* torque)
@@ -463,15 +464,14 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void advance_bonds(
 
     // Each pass walks the block's tiles, with the columns it uses as restrict pointers into the
     // tile and a SIMD loop over the tile's bonds (l indexes the block's scratch, j the tile). One
-    // walk running all three passes per tile was 20 % slower (session 11): two vector iterations
+    // walk running all three passes per tile was 23–25 % slower (session 11): two vector iterations
     // per loop leave the prologues and epilogues a large share.
     // Pass 1 (ebpm::advance, first half): the new axis x̂ = normalise(x_β − x_α), the mid-step
     // axis, the half spin, ŷ carried to mid-step, ẑ_mid, and Δu = (Δd, Δθ) of both ends
     // (Δd = Δt v, Δθ = Δt ω at half-step) in that frame.
     for (std::size_t l0 = 0, n = 0; l0 < count; l0 += n) {  // the block's tiles (or parts of them)
-      const std::size_t o = (block + l0) % kBondTile;
-      n = std::min(kBondTile - o, count - l0);
-      double* T = s.tile(block + l0) + o;
+      n = std::min(kBondTile - (block + l0) % kBondTile, count - l0);  // to the tile's end
+      double* T = s.lane(block + l0);
       double* __restrict fx0 = T + BondState::kFx0 * kBondTile;
       double* __restrict fx1 = T + BondState::kFx1 * kBondTile;
       double* __restrict fx2 = T + BondState::kFx2 * kBondTile;
@@ -528,9 +528,8 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void advance_bonds(
     // ebpm's component order, and the frame carried on to the new axis with the other half of
     // the spin. Written for a live bond whose spin the series covers; the others keep theirs.
     for (std::size_t l0 = 0, n = 0; l0 < count; l0 += n) {  // the block's tiles (or parts of them)
-      const std::size_t o = (block + l0) % kBondTile;
-      n = std::min(kBondTile - o, count - l0);
-      double* T = s.tile(block + l0) + o;
+      n = std::min(kBondTile - (block + l0) % kBondTile, count - l0);  // to the tile's end
+      double* T = s.lane(block + l0);
       const double* __restrict axial = T + BondState::kAxial * kBondTile;
       const double* __restrict torsional = T + BondState::kTorsional * kBondTile;
       const double* __restrict ka = T + BondState::kKbA * kBondTile;
@@ -611,9 +610,8 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void advance_bonds(
     // A bond left for the scalar path gets ratio +inf, so that one test (ratio ≥ 1) finds both
     // it and a breaking bond; a broken bond holds no load.
     for (std::size_t l0 = 0, n = 0; l0 < count; l0 += n) {  // the block's tiles (or parts of them)
-      const std::size_t o = (block + l0) % kBondTile;
-      n = std::min(kBondTile - o, count - l0);
-      double* T = s.tile(block + l0) + o;
+      n = std::min(kBondTile - (block + l0) % kBondTile, count - l0);  // to the tile's end
+      double* T = s.lane(block + l0);
       const double* __restrict inv_area = T + BondState::kInvArea * kBondTile;
       const double* __restrict r_over_i = T + BondState::kRadiusOverInertia * kBondTile;
       const double* __restrict inv_st = T + BondState::kInvTensile * kBondTile;

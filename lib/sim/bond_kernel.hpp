@@ -132,6 +132,8 @@ struct BondState {
   /// The tile holding bond k: column c of its bonds from tile(k) + c·kBondTile.
   double* tile(std::size_t k) { return base_ + (k / kBondTile) * BondColumn::kStride; }
   const double* tile(std::size_t k) const { return base_ + (k / kBondTile) * BondColumn::kStride; }
+  /// Bond k's lane in its tile: column c of bonds k … (the tile's last) from lane(k) + c·kBondTile.
+  double* lane(std::size_t k) { return tile(k) + k % kBondTile; }
   /// One past the last tile's doubles.
   const double* tiles_end() const { return base_ + tiles_ * BondColumn::kStride; }
 

@@ -256,6 +256,11 @@ std::vector<BondColumn BondState::*> tiled_columns() {
           &BondState::alive};
 }
 
+/// The strengths, the per-bond doubles that stay plain arrays.
+std::vector<std::vector<double> BondState::*> strength_arrays() {
+  return {&BondState::s_tensile, &BondState::s_compressive, &BondState::s_shear};
+}
+
 /// t holds what s holds, in every tiled column and array, bit for bit.
 ::testing::AssertionResult same_bonds(const BondState& t, const BondState& s) {
   if (t.size() != s.size()) return ::testing::AssertionFailure() << t.size() << " bonds, expected " << s.size();
@@ -263,9 +268,13 @@ std::vector<BondColumn BondState::*> tiled_columns() {
     for (std::size_t k = 0; k < s.size(); ++k)
       if (!same((t.*col)[k], (s.*col)[k])) return ::testing::AssertionFailure() << "bond " << k << " differs";
   if (t.a != s.a || t.b != s.b || t.intact != s.intact) return ::testing::AssertionFailure() << "ends or flags differ";
+  for (auto col : strength_arrays())
+    for (std::size_t k = 0; k < s.size(); ++k)
+      if (!same((t.*col)[k], (s.*col)[k])) return ::testing::AssertionFailure() << "strength of bond " << k << " differs";
   for (std::size_t k = 0; k < s.size(); ++k)
-    if (!same(t.s_tensile[k], s.s_tensile[k]) || !same(t.s_shear[k], s.s_shear[k]))
-      return ::testing::AssertionFailure() << "strengths of bond " << k << " differ";
+    if (!same(t.stiffness[k].axial, s.stiffness[k].axial) || !same(t.stiffness[k].length, s.stiffness[k].length))
+      return ::testing::AssertionFailure() << "stiffness of bond " << k << " differs";
+  if (!same(t.tension_bending, s.tension_bending)) return ::testing::AssertionFailure() << "tension_bending differs";
   return ::testing::AssertionSuccess();
 }
 
@@ -313,8 +322,7 @@ TEST(BondKernel, PermuteBondsMovesEveryPerBondArray) {
   const BondState& s = c.state;
   for (auto col : tiled_columns())
     for (std::size_t k = 0; k < order.size(); ++k) ASSERT_TRUE(same((p.*col)[k], (s.*col)[order[k]])) << k;
-  using Array = std::vector<double> BondState::*;
-  for (Array col : {&BondState::s_tensile, &BondState::s_compressive, &BondState::s_shear})
+  for (auto col : strength_arrays())
     for (std::size_t k = 0; k < order.size(); ++k) ASSERT_TRUE(same((p.*col)[k], (s.*col)[order[k]])) << k;
   for (std::size_t k = 0; k < order.size(); ++k) {
     EXPECT_EQ(p.a[k], s.a[order[k]]);
